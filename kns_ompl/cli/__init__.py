@@ -1,0 +1,91 @@
+"""The ``kns-ompl`` command line: a thin layer over the library's public functions.
+
+Exit status: 0 success; 1 the planner found no exact solution (or another
+"the computation ran but did not succeed" outcome); 2 invalid input (scenario,
+config, argument), with one error line on stderr; 130 interrupted.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import os
+import sys
+
+from ..errors import KnsError
+
+__all__ = ["main", "entry"]
+
+# One module per subcommand; each defines register(subparsers).
+COMMANDS = ("plan", "scenarios")
+
+EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with a one-line error message."""
+
+    def error(self, message):  # noqa: D102
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="kns-ompl", description="KNS path shortening, APF planners and OMPL benchmarks.")
+    parser.add_argument("--version", action="version", version=f"%(prog)s {_version()}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+    for name in COMMANDS:
+        importlib.import_module(f"{__name__}.{name.replace('-', '_')}").register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line with ``argv``; returns the exit status."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help, --version, or a usage error already printed
+        return int(exc.code or 0) if not isinstance(exc.code, str) else EXIT_USAGE
+    try:
+        from ..ompl_adapter import quiet_ompl
+
+        quiet_ompl()
+        return int(args.func(args) or 0)
+    except KnsError as exc:
+        print(f"kns-ompl {args.command}: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print(f"kns-ompl {args.command}: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except BrokenPipeError:
+        return EXIT_OK
+    except Exception as exc:  # a bug: say so in one line; the traceback on request
+        if os.environ.get("KNS_OMPL_DEBUG"):
+            raise
+        print(f"kns-ompl {args.command}: internal error: {type(exc).__name__}: {exc} "
+              f"(set KNS_OMPL_DEBUG=1 for the traceback)", file=sys.stderr)
+        return EXIT_FAILED
+
+
+def entry() -> None:
+    """Console-script entry point.
+
+    Leaves through ``os._exit`` after flushing, which skips the interpreter
+    teardown where the OMPL bindings print spurious "nanobind: leaked" lines.
+    """
+    code = main()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (BrokenPipeError, ValueError):
+            pass
+    os._exit(code)
+
+
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("kns-ompl")
+    except PackageNotFoundError:
+        return "0+unknown"

@@ -1,0 +1,203 @@
+"""Everything that touches the OMPL Python bindings' quirks, in one place.
+
+- :class:`FclStateValidityChecker`: an ``ompl.base.StateValidityChecker`` over a
+  :class:`~kns_ompl.collision.World`, with a real (FCL) clearance.
+- :func:`make_problem`: scenario -> ``og.SimpleSetup`` with bounds, checker,
+  motion-checking resolution, start and goal.
+- Conversions between states / ``PathGeometric`` and numpy arrays.
+- :func:`goal_point`: the goal state of a problem definition, for planners that
+  steer towards a point.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from ompl import base as ob
+from ompl import geometric as og
+from ompl import util as ou
+
+from .collision import World
+from .errors import PathError
+from .scenario import Scenario
+
+__all__ = [
+    "FclStateValidityChecker",
+    "OmplProblem",
+    "make_problem",
+    "make_space",
+    "state_to_array",
+    "array_to_state",
+    "path_to_array",
+    "array_to_path",
+    "goal_point",
+    "quiet_ompl",
+    "seed_ompl",
+    "as_waypoints",
+    "ompl_version",
+]
+
+
+def quiet_ompl(level=ou.LOG_WARN) -> None:
+    """Set OMPL's console log level (default: warnings and errors only)."""
+    ou.setLogLevel(level)
+
+
+def ompl_version() -> str:
+    """Installed OMPL version, e.g. ``"2.0.1"``."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("ompl")
+    except PackageNotFoundError:  # pragma: no cover - source builds
+        return "unknown"
+
+
+class FclStateValidityChecker(ob.StateValidityChecker):
+    """OMPL validity checker backed by python-fcl.
+
+    ``isValid`` is true when the robot disc does not touch any obstacle;
+    ``clearance`` is the signed FCL distance [m] to the nearest obstacle, so
+    OMPL's own clearance-aware code (``PathGeometric.clearance``, the benchmark's
+    "solution clearance", ``PathSimplifier``) sees the real geometry.
+    """
+
+    def __init__(self, si: ob.SpaceInformation, world: World):
+        super().__init__(si)
+        self.world = world
+
+    def isValid(self, state) -> bool:  # noqa: N802 - OMPL's name
+        return not self.world.in_collision((state[0], state[1]))
+
+    def clearance(self, state) -> float:
+        return self.world.clearance((state[0], state[1]))
+
+
+@dataclasses.dataclass
+class OmplProblem:
+    """A scenario set up for OMPL: the ``SimpleSetup`` and the objects it relies on."""
+
+    scenario: Scenario
+    world: World
+    setup: og.SimpleSetup
+    checker: FclStateValidityChecker
+
+    @property
+    def si(self) -> ob.SpaceInformation:
+        return self.setup.getSpaceInformation()
+
+    @property
+    def space(self) -> ob.StateSpace:
+        return self.setup.getStateSpace()
+
+    def solution_array(self) -> np.ndarray:
+        """The current solution path as an (N, 2) array [m]."""
+        return path_to_array(self.setup.getSolutionPath())
+
+
+def make_space(bounds) -> ob.RealVectorStateSpace:
+    """An R^2 state space with ``bounds`` ``[[xmin, ymin], [xmax, ymax]]`` [m]."""
+    bounds = np.asarray(bounds, dtype=float).reshape(2, 2)
+    space = ob.RealVectorStateSpace(2)
+    rv = ob.RealVectorBounds(2)
+    for axis in range(2):
+        rv.setLow(axis, float(bounds[0, axis]))
+        rv.setHigh(axis, float(bounds[1, axis]))
+    space.setBounds(rv)
+    return space
+
+
+def make_problem(scenario: Scenario, world: World | None = None) -> OmplProblem:
+    """Build the OMPL ``SimpleSetup`` for ``scenario``.
+
+    The state space is R^2 within the scenario bounds; validity is the FCL
+    world; OMPL's motion-checking resolution is set so that consecutive checked
+    states are at most ``world.resolution`` metres apart; the goal region is a
+    disc of ``scenario.goal_tolerance`` around the goal.
+    """
+    world = world or World.from_scenario(scenario)
+    space = make_space(scenario.bounds)
+    setup = og.SimpleSetup(space)
+    si = setup.getSpaceInformation()
+    checker = FclStateValidityChecker(si, world)
+    setup.setStateValidityChecker(checker)
+    si.setStateValidityCheckingResolution(world.resolution / space.getMaximumExtent())
+    setup.setStartAndGoalStates(array_to_state(space, scenario.start), array_to_state(space, scenario.goal),
+                                scenario.goal_tolerance)
+    setup.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
+    return OmplProblem(scenario, world, setup, checker)
+
+
+def state_to_array(state, dim: int = 2) -> np.ndarray:
+    """Coordinates of a real-vector state as a (dim,) array."""
+    return np.array([state[i] for i in range(dim)], dtype=float)
+
+
+def array_to_state(space: ob.StateSpace, q) -> ob.State:
+    """A newly allocated state of ``space`` holding the coordinates ``q``."""
+    state = space.allocState()
+    for i, value in enumerate(np.asarray(q, dtype=float).ravel()):
+        state[i] = float(value)
+    return state
+
+
+def path_to_array(path: og.PathGeometric) -> np.ndarray:
+    """Waypoints of ``path`` as an (N, d) float array [m] (a copy)."""
+    si = path.getSpaceInformation() if hasattr(path, "getSpaceInformation") else None
+    dim = si.getStateDimension() if si is not None else 2
+    n = path.getStateCount()
+    out = np.empty((n, dim), dtype=float)
+    for i in range(n):
+        s = path.getState(i)
+        for j in range(dim):
+            out[i, j] = s[j]
+    return out
+
+
+def array_to_path(si: ob.SpaceInformation, waypoints) -> og.PathGeometric:
+    """A new ``PathGeometric`` on ``si`` through the rows of ``waypoints`` (N, d).
+
+    Raises :class:`PathError` for a wrongly shaped array or non-finite values.
+    """
+    arr = as_waypoints(waypoints, si.getStateDimension())
+    path = og.PathGeometric(si)
+    space = si.getStateSpace()
+    for q in arr:
+        path.append(array_to_state(space, q))
+    return path
+
+
+def as_waypoints(waypoints, dim: int | None = None) -> np.ndarray:
+    """Validate an (N, d) waypoint array: float, 2-D, finite; returns it as float (no copy if possible)."""
+    arr = np.asarray(waypoints, dtype=float)
+    if arr.ndim != 2 or (dim is not None and arr.shape[1] != dim) or (dim is None and arr.shape[1] < 2 and len(arr)):
+        want = f"(N, {dim})" if dim else "(N, d) with d >= 2"
+        raise PathError(f"waypoints must be an array of shape {want}, got shape {arr.shape}")
+    bad = ~np.isfinite(arr).all(axis=1)
+    if bad.any():
+        raise PathError(f"waypoint {int(np.argmax(bad))} has a non-finite coordinate")
+    return arr
+
+
+def goal_point(pdef: ob.ProblemDefinition, dim: int = 2) -> np.ndarray | None:
+    """The goal state of ``pdef`` as a (dim,) array, or ``None`` when the goal is not a single state."""
+    goal = pdef.getGoal()
+    if goal is None or not hasattr(goal, "getState"):
+        return None
+    return state_to_array(goal.getState(), dim)
+
+
+def seed_ompl(seed: int) -> None:
+    """Seed OMPL's random number generators for the planners and samplers created after this call.
+
+    OMPL logs an error when the seed changes after sampling began; the new
+    seed still takes effect (the same seed gives the same samples again), so
+    the message is silenced here.
+    """
+    previous = ou.getLogLevel()
+    ou.setLogLevel(ou.LOG_NONE)
+    try:
+        ou.RNG.setSeed(int(seed))
+    finally:
+        ou.setLogLevel(previous)

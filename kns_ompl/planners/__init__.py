@@ -1,0 +1,90 @@
+"""Planners by name: the APF planners of this package and OMPL's geometric planners.
+
+``make_planner("rrtconnect", si, range=2.0)`` builds a planner and applies
+parameters through its OMPL-style setters (``range`` -> ``setRange``);
+``allocator(name, **params)`` returns a planner allocator for
+``ompl.tools.Benchmark.addPlannerAllocator``.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+from ompl import base as ob
+from ompl import geometric as og
+
+from ..errors import ConfigError
+from .apf import ContinuousAPF
+from .grid_apf import GridAPF
+
+__all__ = ["GridAPF", "ContinuousAPF", "PLANNERS", "planner_names", "make_planner", "allocator",
+           "planner_parameters"]
+
+PLANNERS: dict[str, Callable[[ob.SpaceInformation], ob.Planner]] = {
+    "grid-apf": GridAPF,
+    "apf": ContinuousAPF,
+}
+for _name in ("RRTConnect", "RRT", "RRTstar", "InformedRRTstar", "SORRTstar", "PRM", "PRMstar", "BITstar",
+              "FMT", "BFMT", "KPIECE1", "BKPIECE1", "LBKPIECE1", "AORRTC"):
+    if hasattr(og, _name):
+        PLANNERS[_name.lower()] = getattr(og, _name)
+
+
+def planner_names() -> list[str]:
+    """Registered planner names (lower case), APF planners first."""
+    return list(PLANNERS)
+
+
+def _lookup(name: str):
+    key = str(name).strip().lower()
+    if key not in PLANNERS:
+        raise ConfigError(f"unknown planner {name!r}; valid: {', '.join(PLANNERS)}")
+    return key, PLANNERS[key]
+
+
+def _setter_name(param: str) -> str:
+    return "set" + "".join(p[:1].upper() + p[1:] for p in param.split("_"))
+
+
+def planner_parameters(name: str) -> list[str]:
+    """Parameter names ``make_planner`` accepts for ``name`` (from its ``setX`` methods)."""
+    _, cls = _lookup(name)
+    if hasattr(cls, "PARAMS"):
+        return list(cls.PARAMS)
+    out = []
+    for attr in dir(cls):
+        if attr.startswith("set") and len(attr) > 3 and attr not in _NOT_PARAMS:
+            camel = attr[3:]
+            out.append("".join("_" + c.lower() if c.isupper() else c for c in camel).lstrip("_"))
+    return sorted(out)
+
+
+_NOT_PARAMS = {"setup", "setName", "setProblemDefinition"}
+
+
+def make_planner(name: str, si: ob.SpaceInformation, **params) -> ob.Planner:
+    """Planner ``name`` on ``si`` with ``params`` applied; :class:`ConfigError` on a bad name or parameter."""
+    key, cls = _lookup(name)
+    planner = cls(si)
+    for param, value in params.items():
+        setter = getattr(planner, _setter_name(param), None)
+        if setter is None or _setter_name(param) in _NOT_PARAMS:
+            raise ConfigError(f"planner {key}: unknown parameter {param!r}; "
+                              f"valid: {', '.join(planner_parameters(key))}")
+        try:
+            setter(value)
+        except ConfigError:
+            raise
+        except (TypeError, ValueError):
+            raise ConfigError(f"planner {key}: parameter {param} cannot take {value!r} (wrong type)") from None
+    return planner
+
+
+def allocator(name: str, **params) -> Callable[[ob.SpaceInformation], ob.Planner]:
+    """A planner allocator (``si -> planner``) for ``ompl.tools.Benchmark.addPlannerAllocator``."""
+    _lookup(name)
+
+    def allocate(si):
+        return make_planner(name, si, **params)
+
+    return allocate

@@ -1,0 +1,130 @@
+"""Grid artificial potential field planner: the paper's APF, as an OMPL planner.
+
+The potential (cone attraction plus nearest-obstacle repulsion, see
+:mod:`kns_ompl.planners._potentials`) is computed on a grid in one vectorised
+numpy pass; the path then descends it cell by cell over the 8-connected grid.
+With the defaults below it reproduces the APF column of the paper's Table 7
+to the centimetre.
+
+Path: the exact start, then (if the start is off-grid) its nearest cell, then
+one cell per step until a cell is closer than one resolution to the goal, then
+the goal itself when it differs and the last motion is valid. A step is taken
+only along a valid motion (``SpaceInformation.checkMotion``); a descent that
+would revisit a cell (a local minimum or an oscillation) or has no admissible
+neighbour stops with an APPROXIMATE_SOLUTION ending at the waypoint closest to
+the goal, as does a planner termination condition that fires mid-way.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from ompl import base as ob
+
+from ..collision import World
+from ..ompl_adapter import array_to_state
+from . import _potentials as pot
+from ._base import PotentialFieldPlanner
+
+__all__ = ["GridAPF"]
+
+RESOLUTION = 0.5     # [m] grid cell size
+MARGIN = 15.0        # [m] grid extension beyond start, goal and obstacles on every side
+KP = 5.0             # [-] attractive gain of the cone 0.5*kp*|q - goal|
+ETA = 100.0          # [m^2] repulsive gain
+INFLUENCE = 5.0      # [m] repulsion range rho
+MIN_DISTANCE = 0.1   # [m] obstacle distances are clamped below at this
+
+
+class GridAPF(PotentialFieldPlanner):
+    """Grid potential-field planner (``ompl.base.Planner``), name ``"GridAPF"``.
+
+    Parameters
+    ----------
+    si : ompl.base.SpaceInformation
+        A 2-D real-vector space.
+    world : kns_ompl.collision.World, optional
+        Obstacle model for the repulsive potential; by default the validity
+        checker's world. Without either, the repulsive distance of a cell is the
+        checker's ``clearance`` there (generic but slower).
+    """
+
+    NAME = "GridAPF"
+    PARAMS = {
+        "resolution": (RESOLUTION, "m", "grid cell size"),
+        "margin": (MARGIN, "m", "grid extension beyond start, goal and obstacles"),
+        "kp": (KP, "-", "attractive gain"),
+        "eta": (ETA, "m^2", "repulsive gain"),
+        "influence": (INFLUENCE, "m", "repulsion range rho"),
+        "min_distance": (MIN_DISTANCE, "m", "lower clamp of obstacle distance"),
+    }
+
+    def __init__(self, si: ob.SpaceInformation, world: World | None = None, name: str | None = None):
+        super().__init__(si, world, name)
+        self._cache_key = None
+        self._cache = None
+
+    def clear(self):
+        super().clear()
+        self._cache_key = None
+        self._cache = None
+
+    def potential(self, goal, start=None):
+        """``(origin (2,), resolution, map (nx, ny))`` for ``goal``; cached until :meth:`clear`."""
+        goal = np.asarray(goal, float)
+        start = goal if start is None else np.asarray(start, float)
+        key = (tuple(goal), tuple(start), tuple(sorted(self._values.items())))
+        if key != self._cache_key:
+            self._cache = self._compute_potential(start, goal)
+            self._cache_key = key
+        return self._cache
+
+    def _compute_potential(self, start, goal):
+        v = self._values
+        world = self.world()
+        discs, boxes = (world.discs, world.boxes) if world is not None else ((), ())
+        origin, shape = pot.grid_frame(start, goal, discs, boxes, v["resolution"], v["margin"])
+        pts = pot.grid_points(origin, shape, v["resolution"])
+        if world is not None:
+            distance = pot.obstacle_distance(pts, discs, boxes)
+        else:
+            distance = self._clearance_field(pts)
+        pmap = pot.potential_map(pts, goal, distance, v["kp"], v["eta"], v["influence"], v["min_distance"],
+                                 _space_bounds(self._si))
+        return origin, v["resolution"], pmap
+
+    def _clearance_field(self, pts):
+        checker = self._si.getStateValidityChecker()
+        space = self._si.getStateSpace()
+        flat = [max(checker.clearance(array_to_state(space, p)), 0.0) for p in pts.reshape(-1, 2)]
+        return np.array(flat).reshape(pts.shape[:-1])
+
+    def _plan(self, start, goal, ptc):
+        origin, res, pmap = self.potential(goal, start)
+        cell0 = np.rint((start - origin) / res).astype(int)
+        cell0 = np.clip(cell0, 0, np.array(pmap.shape) - 1)
+
+        def point(cell):
+            return origin + np.asarray(cell) * res
+
+        waypoints = [start]
+        snapped = point(cell0)
+        if not np.allclose(snapped, start) and self.motion_valid(start, snapped):
+            waypoints.append(snapped)
+
+        def allowed(c0, c1):
+            return self.motion_valid(point(c0), point(c1))
+
+        cells, reason = pot.descend(pmap, cell0, goal, origin, res, allowed, stop=lambda: bool(ptc()))
+        waypoints += [point(c) for c in cells]
+        if reason == "reached" and not np.allclose(waypoints[-1], goal) and self.motion_valid(waypoints[-1], goal):
+            waypoints.append(np.asarray(goal, float))
+        return np.array(waypoints), reason
+
+
+def _space_bounds(si):
+    space = si.getStateSpace()
+    if not hasattr(space, "getBounds"):
+        return None
+    b = space.getBounds()
+    return np.array([[b.low[0], b.low[1]], [b.high[0], b.high[1]]], dtype=float)
+

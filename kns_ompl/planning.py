@@ -1,0 +1,89 @@
+"""Plan once: scenario -> OMPL problem -> planner -> raw path, with timing and status.
+
+The one-call entry point behind ``kns-ompl plan``; the benchmark harness uses
+the same :func:`solve` for each of its runs.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+
+import numpy as np
+from ompl import base as ob
+
+from .ompl_adapter import OmplProblem, make_problem, path_to_array, seed_ompl
+from .planners import make_planner
+from .scenario import Scenario, load_scenario
+
+__all__ = ["PlanResult", "solve", "plan"]
+
+
+@dataclasses.dataclass
+class PlanResult:
+    """Outcome of one planning query.
+
+    Attributes
+    ----------
+    status : str
+        OMPL's status text, e.g. ``"Exact solution"``, ``"Approximate solution"``, ``"Timeout"``.
+    exact : bool
+        True for an exact solution (the path reaches the goal region).
+    path : (N, 2) ndarray [m]
+        The solution path (approximate paths end nearest the goal); empty if none.
+    time : float [s]
+        Wall-clock time of ``SimpleSetup.solve``.
+    """
+
+    scenario: str
+    planner: str
+    status: str
+    exact: bool
+    path: np.ndarray
+    time: float
+    planner_name: str = ""
+    approximate_gap: float = 0.0
+
+    @property
+    def solved(self) -> bool:
+        return len(self.path) > 0
+
+    @property
+    def length(self) -> float:
+        return float(np.hypot(*np.diff(self.path, axis=0).T).sum()) if len(self.path) > 1 else 0.0
+
+
+def solve(problem: OmplProblem, planner: str, params: dict | None = None, time_limit: float = 5.0) -> PlanResult:
+    """Run planner ``planner`` (a registry name) on ``problem`` for at most ``time_limit`` seconds.
+
+    Scenario-level planner parameters are applied first, then ``params``.
+    The problem's previous solutions are cleared first.
+    """
+    merged = {**problem.scenario.params_for(planner), **(params or {})}
+    instance = make_planner(planner, problem.si, **merged)
+    setup = problem.setup
+    setup.clear()
+    setup.setPlanner(instance)
+    t0 = time.perf_counter()
+    status = setup.solve(float(time_limit))
+    elapsed = time.perf_counter() - t0
+    kind = status.getStatus()
+    has_path = kind in (ob.PlannerStatus.EXACT_SOLUTION, ob.PlannerStatus.APPROXIMATE_SOLUTION)
+    path = path_to_array(setup.getSolutionPath()) if has_path else np.zeros((0, 2))
+    pdef = setup.getProblemDefinition()
+    gap = float(pdef.getSolutionDifference()) if kind == ob.PlannerStatus.APPROXIMATE_SOLUTION else 0.0
+    return PlanResult(
+        scenario=problem.scenario.name, planner=planner, status=status.asString(),
+        exact=kind == ob.PlannerStatus.EXACT_SOLUTION, path=path, time=elapsed,
+        planner_name=instance.getName(), approximate_gap=gap,
+    )
+
+
+def plan(scenario: str | Scenario, planner: str = "grid-apf", params: dict | None = None,
+         time_limit: float = 5.0, seed: int | None = None) -> tuple[PlanResult, OmplProblem]:
+    """Load ``scenario`` (name, path or :class:`Scenario`), set it up for OMPL and plan once."""
+    if seed is not None:
+        seed_ompl(seed)
+    sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+    problem = make_problem(sc)
+    return solve(problem, planner, params, time_limit), problem

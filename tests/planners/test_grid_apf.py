@@ -1,0 +1,121 @@
+"""Grid APF: Table 7's APF column, OMPL integration, honest status."""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import pytest
+from ompl import base as ob
+from ompl import tools as ot
+
+from conftest import AS_RUN, TABLE7
+from kns_ompl.ompl_adapter import make_problem
+from kns_ompl.planners import GridAPF, _potentials as pot, allocator, make_planner
+from kns_ompl.planning import plan, solve
+from kns_ompl.scenario import load_scenario, scenario_from_dict
+
+
+@pytest.mark.parametrize("name", sorted(TABLE7))
+def test_reproduces_table7_apf_lengths(name):
+    result, problem = plan(AS_RUN[name], "grid-apf")
+    assert result.exact and result.status == "Exact solution"
+    assert abs(result.length - TABLE7[name][0]) < 0.01
+    assert problem.world.path_valid(result.path)
+    np.testing.assert_array_equal(result.path[0], problem.scenario.start)
+    np.testing.assert_array_equal(result.path[-1], problem.scenario.goal)
+
+
+def test_se04_with_all_seven_obstacles():
+    result, _ = plan("SE04", "grid-apf")
+    assert round(result.length, 2) == 38.33
+
+
+def test_vectorised_map_equals_per_cell_reference():
+    s = load_scenario("SE09").replace(boxes=np.array([[30.0, 50.0, 34.0, 53.0]]))
+    origin, shape = pot.grid_frame(s.start, s.goal, s.discs, s.boxes, 0.5, 15.0)
+    pts = pot.grid_points(origin, shape, 0.5)
+    fast = pot.potential_map(pts, s.goal, pot.obstacle_distance(pts, s.discs, s.boxes), 5, 100, 5, 0.1)
+    slow = pot.potential_map_loop(pts, s.goal, s.discs, s.boxes, 5, 100, 5, 0.1)
+    np.testing.assert_allclose(fast, slow, rtol=1e-12, atol=1e-12)
+
+
+def test_descent_tie_break_and_order():
+    # flat map: every neighbour ties, the first motion (1, 0) wins
+    flat = np.zeros((5, 5))
+    cells, reason = pot.descend(flat, (0, 0), goal=(4.0, 0.0), origin=(0.0, 0.0), resolution=1.0)
+    assert cells == [(1, 0), (2, 0), (3, 0), (4, 0)] and reason == "reached"
+
+
+def test_local_minimum_gives_approximate_solution():
+    # a U-shaped trap of boxes open towards the start, goal behind it
+    trap = {
+        "name": "trap", "start": [0.0, 0.0], "goal": [14.0, 0.0], "bounds": [[-5, -10], [20, 10]],
+        "obstacles": [
+            {"type": "box", "min": [8.0, -4.0], "max": [9.0, 4.0]},
+            {"type": "box", "min": [4.0, 4.0], "max": [9.0, 5.0]},
+            {"type": "box", "min": [4.0, -5.0], "max": [9.0, -4.0]},
+        ],
+    }
+    problem = make_problem(scenario_from_dict(trap))
+    result = solve(problem, "grid-apf", time_limit=5.0)
+    assert result.status == "Approximate solution" and not result.exact
+    assert result.time < 1.0  # stops on the local minimum, not at the time limit
+    assert problem.world.path_valid(result.path) and result.approximate_gap > 1.0
+
+
+def test_termination_condition_is_respected():
+    problem = make_problem(load_scenario("SE09"))
+    problem.setup.setPlanner(make_planner("grid-apf", problem.si))
+    status = problem.setup.solve(ob.plannerAlwaysTerminatingCondition())
+    assert status.asString() == "Approximate solution"
+    assert problem.solution_array().shape == (1, 2)
+
+
+def test_clear_and_resolve_give_the_same_path():
+    problem = make_problem(load_scenario("SE05"))
+    planner = make_planner("grid-apf", problem.si)
+    problem.setup.setPlanner(planner)
+    problem.setup.solve(5.0)
+    first = problem.solution_array()
+    problem.setup.clear()
+    planner.setResolution(0.25)
+    assert planner.getResolution() == 0.25 and planner.getParameters()["resolution"] == 0.25
+    planner.setResolution(0.5)
+    problem.setup.solve(5.0)
+    np.testing.assert_array_equal(problem.solution_array(), first)
+
+
+def test_simplify_solution_on_grid_apf_path():
+    problem = make_problem(load_scenario("SE01"))
+    problem.setup.setPlanner(GridAPF(problem.si))
+    problem.setup.solve(5.0)
+    before = problem.setup.getSolutionPath().length()
+    problem.setup.simplifySolution()
+    after = problem.setup.getSolutionPath().length()
+    assert after < before and problem.world.path_valid(problem.solution_array())
+
+
+def test_planners_in_ompl_benchmark(tmp_path):
+    os.chdir(tmp_path)  # Benchmark writes its .console file into the working directory
+    problem = make_problem(load_scenario("SE02"))
+    bench = ot.Benchmark(problem.setup, "apf planners")
+    bench.addPlannerAllocator(allocator("grid-apf"))
+    bench.addPlannerAllocator(allocator("apf"))
+    request = ot.Request()
+    request.maxTime, request.maxMem, request.runCount, request.displayProgress = 2.0, 1000.0, 2, False
+    bench.benchmark(request)
+    log = tmp_path / "apf.log"
+    bench.saveResultsToFile(str(log))
+    text = log.read_text()
+    assert "geometric_GridAPF" in text and "geometric_APF" in text
+    db = tmp_path / "apf.db"
+    ot.readBenchmarkLog(str(db), [str(log)], moveitformat=False)
+    import sqlite3
+
+    with sqlite3.connect(db) as con:
+        rows = con.execute("SELECT plannerConfigs.name, runs.status, runs.solved FROM runs "
+                           "JOIN plannerConfigs ON runs.plannerid = plannerConfigs.id").fetchall()
+    assert len(rows) == 4
+    assert {r[0] for r in rows} == {"geometric_GridAPF", "geometric_APF"}
+    assert all(r[2] == 1 for r in rows)
