@@ -142,10 +142,8 @@ def array_to_state(space: ob.StateSpace, q) -> ob.State:
     return state
 
 
-def path_to_array(path: og.PathGeometric) -> np.ndarray:
-    """Waypoints of ``path`` as an (N, d) float array [m] (a copy)."""
-    si = path.getSpaceInformation() if hasattr(path, "getSpaceInformation") else None
-    dim = si.getStateDimension() if si is not None else 2
+def path_to_array(path: og.PathGeometric, dim: int = 2) -> np.ndarray:
+    """Waypoints of ``path`` as an (N, dim) float array [m] (a copy)."""
     n = path.getStateCount()
     out = np.empty((n, dim), dtype=float)
     for i in range(n):

@@ -1,0 +1,76 @@
+"""What a post-processor may ask about the world: validity of states and motions.
+
+A :class:`PathChecker` wraps a :class:`~kns_ompl.collision.World` and,
+optionally, the OMPL ``SpaceInformation`` of the same problem. Motion checks
+go through ``SpaceInformation.checkMotion`` when it is available (so they are
+exactly OMPL's), otherwise through the world; :meth:`inflated` gives a checker
+whose obstacles are grown by a margin (always through the world, since OMPL's
+checker cannot grow them).
+"""
+
+from __future__ import annotations
+
+from ..collision import World
+from ..errors import ConfigError
+
+__all__ = ["PathChecker"]
+
+
+class PathChecker:
+    """Validity queries shared by the post-processors.
+
+    Parameters
+    ----------
+    world : World, optional
+    si : ompl.base.SpaceInformation, optional
+        Required by the OMPL ``PathSimplifier`` post-processors.
+    """
+
+    def __init__(self, world: World | None = None, si=None):
+        if world is None and si is not None:
+            world = getattr(si.getStateValidityChecker(), "world", None)
+        self.world = world
+        self.si = si
+
+    @classmethod
+    def from_problem(cls, problem) -> "PathChecker":
+        """Checker for a :class:`~kns_ompl.ompl_adapter.OmplProblem`."""
+        return cls(problem.world, problem.si)
+
+    @classmethod
+    def from_setup(cls, setup) -> "PathChecker":
+        """Checker for an ``og.SimpleSetup`` (its world, if its validity checker carries one)."""
+        return cls(None, setup.getSpaceInformation())
+
+    def require_si(self, who: str):
+        if self.si is None:
+            raise ConfigError(f"post-processor {who} needs OMPL's SpaceInformation; "
+                              "give a checker built from an OMPL problem")
+        return self.si
+
+    def require_world(self, who: str) -> World:
+        if self.world is None:
+            raise ConfigError(f"post-processor {who} needs a collision world (PathChecker(world=...))")
+        return self.world
+
+    def is_valid(self, q) -> bool:
+        if self.si is not None:
+            from ..ompl_adapter import array_to_state
+
+            return bool(self.si.isValid(array_to_state(self.si.getStateSpace(), q)))
+        return self.require_world("validity").is_valid(q)
+
+    def motion_valid(self, q0, q1) -> bool:
+        """True when the straight motion q0 -> q1 is valid (OMPL's check when available)."""
+        if self.si is not None:
+            from ..ompl_adapter import array_to_state
+
+            space = self.si.getStateSpace()
+            return bool(self.si.checkMotion(array_to_state(space, q0), array_to_state(space, q1)))
+        return self.require_world("motion check").motion_valid(q0, q1)
+
+    def inflated(self, margin: float) -> "PathChecker":
+        """A checker whose obstacles are grown by ``margin`` [m] (world-based, no OMPL)."""
+        if margin == 0:
+            return self
+        return PathChecker(self.require_world("margin").inflated(margin), None)
