@@ -32,14 +32,14 @@ def median_ms(fn, repeats):
 def run(scenario="SE09", repeats=7):
     s = load_scenario(scenario)
     origin, shape = pot.grid_frame(s.start, s.goal, s.discs, s.boxes, RESOLUTION, MARGIN)
-    pts = pot.grid_points(origin, shape, RESOLUTION)
+    xs, ys = pot.grid_axes(origin, shape, RESOLUTION)
 
     def fast():
-        dist = pot.obstacle_distance(pts, s.discs, s.boxes)
-        return pot.potential_map(pts, s.goal, dist, KP, ETA, INFLUENCE, MIN_DISTANCE)
+        dist = pot.obstacle_distance(xs, ys, s.discs, s.boxes)
+        return pot.potential_map(xs, ys, s.goal, dist, KP, ETA, INFLUENCE, MIN_DISTANCE)
 
     def slow():
-        return pot.potential_map_loop(pts, s.goal, s.discs, s.boxes, KP, ETA, INFLUENCE, MIN_DISTANCE)
+        return pot.potential_map_loop(xs, ys, s.goal, s.discs, s.boxes, KP, ETA, INFLUENCE, MIN_DISTANCE)
 
     cell0 = np.rint((s.start - origin) / RESOLUTION).astype(int)
     t_fast, m_fast = median_ms(fast, repeats)

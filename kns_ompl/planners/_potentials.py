@@ -21,17 +21,18 @@ import math
 
 import numpy as np
 
-from ..geometry import distance_to_disc_centres, signed_distance_to_boxes
 
 __all__ = [
     "MOTIONS",
     "grid_frame",
+    "grid_axes",
     "grid_points",
     "obstacle_distance",
     "attractive_potential",
     "repulsive_potential",
     "potential_map",
     "potential_map_loop",
+    "best_neighbours",
     "descend",
     "attractive_force",
     "repulsive_force",
@@ -59,79 +60,85 @@ def grid_frame(start, goal, discs, boxes, resolution: float, margin: float):
     return lo, shape
 
 
-def grid_points(origin, shape, resolution: float) -> np.ndarray:
-    """Cell coordinates [m], shape (nx, ny, 2)."""
+def grid_axes(origin, shape, resolution: float):
+    """Cell coordinates along each axis [m]: ``xs`` (nx,), ``ys`` (ny,)."""
     xs = origin[0] + np.arange(shape[0]) * resolution
     ys = origin[1] + np.arange(shape[1]) * resolution
+    return xs, ys
+
+
+def grid_points(xs, ys) -> np.ndarray:
+    """Cell coordinates [m], shape (nx, ny, 2)."""
     return np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1)
 
 
-def obstacle_distance(points, discs, boxes) -> np.ndarray:
-    """Distance [m] from each point to the nearest obstacle, in the APF model.
+def obstacle_distance(xs, ys, discs, boxes) -> np.ndarray:
+    """Distance [m] from each grid cell to the nearest obstacle, in the APF model; (nx, ny).
 
     Discs count by their centre (point obstacles, as in the paper); boxes by
-    their boundary, 0 inside. ``inf`` with no obstacles. Shape ``points.shape[:-1]``.
+    their boundary, 0 inside. ``inf`` with no obstacles. Computed axis by axis
+    (outer sums of per-axis squares), one obstacle at a time: no (nx, ny, K)
+    temporaries.
     """
-    p = np.asarray(points, dtype=float)
-    out = np.full(p.shape[:-1], np.inf)
-    discs = np.asarray(discs, float).reshape(-1, 3)
-    boxes = np.asarray(boxes, float).reshape(-1, 4)
-    if len(discs):
-        out = np.minimum(out, distance_to_disc_centres(p, discs).min(axis=-1))
-    if len(boxes):
-        out = np.minimum(out, np.maximum(signed_distance_to_boxes(p, boxes), 0.0).min(axis=-1))
-    return out
+    xs = np.asarray(xs, float)
+    ys = np.asarray(ys, float)
+    best = np.full((len(xs), len(ys)), np.inf)
+    tmp = np.empty_like(best)
+    for cx, cy, _r in np.asarray(discs, float).reshape(-1, 3):
+        np.add.outer((xs - cx) ** 2, (ys - cy) ** 2, out=tmp)
+        np.minimum(best, tmp, out=best)
+    for x0, y0, x1, y1 in np.asarray(boxes, float).reshape(-1, 4):
+        dx = np.maximum(np.maximum(x0 - xs, 0.0), xs - x1)
+        dy = np.maximum(np.maximum(y0 - ys, 0.0), ys - y1)
+        np.add.outer(dx**2, dy**2, out=tmp)
+        np.minimum(best, tmp, out=best)
+    return np.sqrt(best, out=best)
 
 
-def attractive_potential(points, goal, kp: float) -> np.ndarray:
-    """Cone potential 0.5 * kp * |q - goal|, shape ``points.shape[:-1]``."""
-    p = np.asarray(points, dtype=float)
-    return 0.5 * kp * np.hypot(p[..., 0] - goal[0], p[..., 1] - goal[1])
+def attractive_potential(xs, ys, goal, kp: float) -> np.ndarray:
+    """Cone potential 0.5 * kp * |q - goal| on the grid, (nx, ny)."""
+    return 0.5 * kp * np.hypot((np.asarray(xs, float) - goal[0])[:, None], (np.asarray(ys, float) - goal[1])[None, :])
 
 
 def repulsive_potential(distance, eta: float, influence: float, min_distance: float) -> np.ndarray:
     """0.5 * eta * (1/d - 1/rho)^2 for d <= rho (d clamped at ``min_distance``), 0 beyond."""
     d = np.asarray(distance, dtype=float)
-    dq = np.maximum(d, min_distance)
-    with np.errstate(divide="ignore"):
-        u = 0.5 * eta * (1.0 / dq - 1.0 / influence) ** 2
-    return np.where(d <= influence, u, 0.0)
-
-
-def potential_map(points, goal, distance, kp, eta, influence, min_distance, bounds=None) -> np.ndarray:
-    """Total potential at grid ``points`` (nx, ny, 2), given their obstacle ``distance`` (nx, ny).
-
-    Cells outside ``bounds`` ``[[xmin, ymin], [xmax, ymax]]`` get ``inf``.
-    """
-    pts = np.asarray(points, dtype=float)
-    u = attractive_potential(pts, goal, kp) + repulsive_potential(distance, eta, influence, min_distance)
-    if bounds is not None:
-        lo, hi = np.asarray(bounds, float)
-        outside = np.any((pts < lo - 1e-9) | (pts > hi + 1e-9), axis=-1)
-        u[outside] = np.inf
+    near = d <= influence
+    u = np.zeros_like(d)
+    dq = np.maximum(d[near], min_distance)
+    u[near] = 0.5 * eta * (1.0 / dq - 1.0 / influence) ** 2
     return u
 
 
-def potential_map_loop(points, goal, discs, boxes, kp, eta, influence, min_distance) -> np.ndarray:
+def potential_map(xs, ys, goal, distance, kp, eta, influence, min_distance, bounds=None) -> np.ndarray:
+    """Total potential on the grid given each cell's obstacle ``distance`` (nx, ny).
+
+    Cells outside ``bounds`` ``[[xmin, ymin], [xmax, ymax]]`` get ``inf``.
+    """
+    u = attractive_potential(xs, ys, goal, kp)
+    u += repulsive_potential(distance, eta, influence, min_distance)
+    if bounds is not None:
+        lo, hi = np.asarray(bounds, float)
+        u[(xs < lo[0] - 1e-9) | (xs > hi[0] + 1e-9), :] = np.inf
+        u[:, (ys < lo[1] - 1e-9) | (ys > hi[1] + 1e-9)] = np.inf
+    return u
+
+
+def potential_map_loop(xs, ys, goal, discs, boxes, kp, eta, influence, min_distance) -> np.ndarray:
     """Reference: the same map as :func:`potential_map`, one cell at a time in plain Python.
 
     Slow on purpose (it is what the vectorised version is tested and timed
     against); no bounds masking.
     """
-    pts = np.asarray(points, dtype=float)
-    nx, ny = pts.shape[:2]
-    out = np.zeros((nx, ny))
-    for i in range(nx):
-        for j in range(ny):
-            x, y = float(pts[i, j, 0]), float(pts[i, j, 1])
+    out = np.zeros((len(xs), len(ys)))
+    for i, x in enumerate(map(float, xs)):
+        for j, y in enumerate(map(float, ys)):
             u = 0.5 * kp * math.hypot(x - goal[0], y - goal[1])
             d = math.inf
             for cx, cy, _r in discs:
                 d = min(d, math.hypot(x - cx, y - cy))
             for x0, y0, x1, y1 in boxes:
-                dx = max(x0 - x, 0.0, x - x1)
-                dy = max(y0 - y, 0.0, y - y1)
-                d = min(d, math.hypot(dx, dy))
+                d = min(d, math.hypot(max(x0 - x, 0.0, x - x1), max(y0 - y, 0.0, y - y1)))
             if d <= influence:
                 dq = max(d, min_distance)
                 u += 0.5 * eta * (1.0 / dq - 1.0 / influence) ** 2
@@ -139,13 +146,29 @@ def potential_map_loop(points, goal, discs, boxes, kp, eta, influence, min_dista
     return out
 
 
-def descend(pmap, start_cell, goal, origin, resolution, step_allowed=None, stop=None):
+def best_neighbours(pmap) -> np.ndarray:
+    """Index into :data:`MOTIONS` of each cell's least-potential neighbour, (nx, ny) int; -1 if none.
+
+    Off-grid and infinite-potential neighbours never win; ties go to the
+    earlier motion (``argmin`` returns the first minimum).
+    """
+    nx, ny = pmap.shape
+    padded = np.full((nx + 2, ny + 2), np.inf)
+    padded[1:-1, 1:-1] = pmap
+    stack = np.stack([padded[1 + dx: 1 + dx + nx, 1 + dy: 1 + dy + ny] for dx, dy in MOTIONS])
+    best = np.argmin(stack, axis=0)
+    best[~np.isfinite(np.min(stack, axis=0))] = -1
+    return best
+
+
+def descend(pmap, start_cell, goal, origin, resolution, step_allowed=None, stop=None, best=None):
     """Steepest descent over the 8-connected grid from ``start_cell`` towards ``goal``.
 
     Each step moves to the neighbour of least potential (ties: first in
     :data:`MOTIONS`), skipping cells off the grid, with infinite potential, or
     for which ``step_allowed(cell_from, cell_to)`` is false. Stops when the cell
-    is closer than one ``resolution`` to ``goal``.
+    is closer than one ``resolution`` to ``goal``. ``best`` may pass a
+    precomputed :func:`best_neighbours` of ``pmap``.
 
     Returns
     -------
@@ -156,31 +179,46 @@ def descend(pmap, start_cell, goal, origin, resolution, step_allowed=None, stop=
         descent would cycle forever); ``"blocked"`` (no admissible neighbour);
         or ``"stopped"`` (``stop()`` returned true).
     """
+    if best is None:
+        best = best_neighbours(pmap)
     nx, ny = pmap.shape
+    motions = MOTIONS.tolist()
     ix, iy = int(start_cell[0]), int(start_cell[1])
     visited = {(ix, iy)}
     cells = []
     gx, gy = float(goal[0]), float(goal[1])
-    while np.hypot(origin[0] + ix * resolution - gx, origin[1] + iy * resolution - gy) >= resolution:
+    ox, oy = float(origin[0]), float(origin[1])
+    while math.hypot(ox + ix * resolution - gx, oy + iy * resolution - gy) >= resolution:
         if stop is not None and stop():
             return cells, "stopped"
-        candidates = []
-        for k, (dx, dy) in enumerate(MOTIONS):
-            jx, jy = ix + dx, iy + dy
-            if 0 <= jx < nx and 0 <= jy < ny and np.isfinite(pmap[jx, jy]):
-                candidates.append((pmap[jx, jy], k, jx, jy))
-        candidates.sort()
-        for _, _, jx, jy in candidates:
-            if step_allowed is None or step_allowed((ix, iy), (jx, jy)):
-                break
-        else:
+        k = int(best[ix, iy])
+        if k < 0:
             return cells, "blocked"
+        jx, jy = ix + motions[k][0], iy + motions[k][1]
+        if step_allowed is not None and not step_allowed((ix, iy), (jx, jy)):
+            nxt = _next_allowed(pmap, ix, iy, motions, step_allowed)
+            if nxt is None:
+                return cells, "blocked"
+            jx, jy = nxt
         if (jx, jy) in visited:
             return cells, "local minimum"
         visited.add((jx, jy))
         ix, iy = jx, jy
         cells.append((ix, iy))
     return cells, "reached"
+
+
+def _next_allowed(pmap, ix, iy, motions, step_allowed):
+    nx, ny = pmap.shape
+    candidates = []
+    for k, (dx, dy) in enumerate(motions):
+        jx, jy = ix + dx, iy + dy
+        if 0 <= jx < nx and 0 <= jy < ny and math.isfinite(pmap[jx, jy]):
+            candidates.append((pmap[jx, jy], k, jx, jy))
+    for _, _, jx, jy in sorted(candidates):
+        if step_allowed((ix, iy), (jx, jy)):
+            return jx, jy
+    return None
 
 
 def attractive_force(q, goal, kp: float) -> np.ndarray:

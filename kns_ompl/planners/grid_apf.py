@@ -69,7 +69,7 @@ class GridAPF(PotentialFieldPlanner):
         self._cache = None
 
     def potential(self, goal, start=None):
-        """``(origin (2,), resolution, map (nx, ny))`` for ``goal``; cached until :meth:`clear`."""
+        """``(origin (2,), resolution, map (nx, ny), best neighbours)`` for ``goal``; cached until :meth:`clear`."""
         goal = np.asarray(goal, float)
         start = goal if start is None else np.asarray(start, float)
         key = (tuple(goal), tuple(start), tuple(sorted(self._values.items())))
@@ -83,23 +83,17 @@ class GridAPF(PotentialFieldPlanner):
         world = self.world()
         discs, boxes = (world.discs, world.boxes) if world is not None else ((), ())
         origin, shape = pot.grid_frame(start, goal, discs, boxes, v["resolution"], v["margin"])
-        pts = pot.grid_points(origin, shape, v["resolution"])
+        xs, ys = pot.grid_axes(origin, shape, v["resolution"])
         if world is not None:
-            distance = pot.obstacle_distance(pts, discs, boxes)
+            distance = pot.obstacle_distance(xs, ys, discs, boxes)
         else:
-            distance = self._clearance_field(pts)
-        pmap = pot.potential_map(pts, goal, distance, v["kp"], v["eta"], v["influence"], v["min_distance"],
+            distance = self._clearance_field(pot.grid_points(xs, ys))
+        pmap = pot.potential_map(xs, ys, goal, distance, v["kp"], v["eta"], v["influence"], v["min_distance"],
                                  _space_bounds(self._si))
-        return origin, v["resolution"], pmap
-
-    def _clearance_field(self, pts):
-        checker = self._si.getStateValidityChecker()
-        space = self._si.getStateSpace()
-        flat = [max(checker.clearance(array_to_state(space, p)), 0.0) for p in pts.reshape(-1, 2)]
-        return np.array(flat).reshape(pts.shape[:-1])
+        return origin, v["resolution"], pmap, pot.best_neighbours(pmap)
 
     def _plan(self, start, goal, ptc):
-        origin, res, pmap = self.potential(goal, start)
+        origin, res, pmap, best = self.potential(goal, start)
         cell0 = np.rint((start - origin) / res).astype(int)
         cell0 = np.clip(cell0, 0, np.array(pmap.shape) - 1)
 
@@ -114,7 +108,7 @@ class GridAPF(PotentialFieldPlanner):
         def allowed(c0, c1):
             return self.motion_valid(point(c0), point(c1))
 
-        cells, reason = pot.descend(pmap, cell0, goal, origin, res, allowed, stop=lambda: bool(ptc()))
+        cells, reason = pot.descend(pmap, cell0, goal, origin, res, allowed, stop=lambda: bool(ptc()), best=best)
         waypoints += [point(c) for c in cells]
         if reason == "reached" and not np.allclose(waypoints[-1], goal) and self.motion_valid(waypoints[-1], goal):
             waypoints.append(np.asarray(goal, float))

@@ -31,13 +31,30 @@ def test_se04_with_all_seven_obstacles():
     assert round(result.length, 2) == 38.33
 
 
-def test_vectorised_map_equals_per_cell_reference():
-    s = load_scenario("SE09").replace(boxes=np.array([[30.0, 50.0, 34.0, 53.0]]))
+@pytest.mark.parametrize("name", sorted(AS_RUN.values()) + ["SE04", "boxes"])
+def test_vectorised_map_and_path_equal_the_per_cell_reference(name):
+    if name == "boxes":
+        s = load_scenario("SE09").replace(boxes=np.array([[30.0, 50.0, 34.0, 53.0], [60.0, 60.0, 61.0, 66.0]]))
+    else:
+        s = load_scenario(name)
     origin, shape = pot.grid_frame(s.start, s.goal, s.discs, s.boxes, 0.5, 15.0)
-    pts = pot.grid_points(origin, shape, 0.5)
-    fast = pot.potential_map(pts, s.goal, pot.obstacle_distance(pts, s.discs, s.boxes), 5, 100, 5, 0.1)
-    slow = pot.potential_map_loop(pts, s.goal, s.discs, s.boxes, 5, 100, 5, 0.1)
+    xs, ys = pot.grid_axes(origin, shape, 0.5)
+    fast = pot.potential_map(xs, ys, s.goal, pot.obstacle_distance(xs, ys, s.discs, s.boxes), 5, 100, 5, 0.1)
+    slow = pot.potential_map_loop(xs, ys, s.goal, s.discs, s.boxes, 5, 100, 5, 0.1)
     np.testing.assert_allclose(fast, slow, rtol=1e-12, atol=1e-12)
+    cell0 = np.rint((s.start - origin) / 0.5).astype(int)
+    assert pot.descend(fast, cell0, s.goal, origin, 0.5) == pot.descend(slow, cell0, s.goal, origin, 0.5)
+
+
+def test_best_neighbours_matches_sorted_choice():
+    pmap = np.random.default_rng(3).integers(0, 4, size=(9, 7)).astype(float)  # many ties
+    pmap[4, 4] = np.inf
+    best = pot.best_neighbours(pmap)
+    for ix in range(9):
+        for iy in range(7):
+            cands = [(pmap[ix + dx, iy + dy], k) for k, (dx, dy) in enumerate(pot.MOTIONS)
+                     if 0 <= ix + dx < 9 and 0 <= iy + dy < 7 and np.isfinite(pmap[ix + dx, iy + dy])]
+            assert best[ix, iy] == min(cands)[1]
 
 
 def test_descent_tie_break_and_order():
