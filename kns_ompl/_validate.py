@@ -127,6 +127,22 @@ class Reader:
         return default
 
 
+def parse_value(text: str):
+    """``"3"`` -> 3, ``"0.5"`` -> 0.5, ``"true"`` -> True, anything else stays a string."""
+    low = text.strip().lower()
+    if low in ("true", "false"):
+        return low == "true"
+    for cast in (int, float):
+        try:
+            value = cast(text)
+        except ValueError:
+            continue
+        if isinstance(value, float) and not math.isfinite(value):
+            raise KnsError(f"value {text!r} is not a finite number")
+        return value
+    return text
+
+
 def _type_name(value) -> str:
     if isinstance(value, bool):
         return "a boolean"

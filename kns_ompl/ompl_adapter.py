@@ -57,7 +57,8 @@ def ompl_version() -> str:
 class FclStateValidityChecker(ob.StateValidityChecker):
     """OMPL validity checker backed by python-fcl.
 
-    ``isValid`` is true when the robot disc does not touch any obstacle;
+    ``isValid`` is true when the robot centre is inside the bounds and its disc
+    touches no obstacle;
     ``clearance`` is the signed FCL distance [m] to the nearest obstacle, so
     OMPL's own clearance-aware code (``PathGeometric.clearance``, the benchmark's
     "solution clearance", ``PathSimplifier``) sees the real geometry.
@@ -68,7 +69,7 @@ class FclStateValidityChecker(ob.StateValidityChecker):
         self.world = world
 
     def isValid(self, state) -> bool:  # noqa: N802 - OMPL's name
-        return not self.world.in_collision((state[0], state[1]))
+        return self.world.is_valid((state[0], state[1]))
 
     def clearance(self, state) -> float:
         return self.world.clearance((state[0], state[1]))

@@ -9,25 +9,11 @@ from pathlib import Path
 
 import numpy as np
 
+from .._validate import parse_value
 from ..errors import ConfigError
 
-__all__ = ["parse_value", "parse_assignments", "print_json", "check_output_file", "jsonable"]
-
-
-def parse_value(text: str):
-    """``"3"`` -> 3, ``"0.5"`` -> 0.5, ``"true"`` -> True, anything else stays a string."""
-    low = text.strip().lower()
-    if low in ("true", "false"):
-        return low == "true"
-    for cast in (int, float):
-        try:
-            value = cast(text)
-        except ValueError:
-            continue
-        if isinstance(value, float) and not math.isfinite(value):
-            raise ConfigError(f"value {text!r} is not a finite number")
-        return value
-    return text
+__all__ = ["parse_value", "parse_assignments", "print_json", "check_output_file", "jsonable",
+           "add_planning_arguments", "check_time_limit", "no_exact_solution_message"]
 
 
 def parse_assignments(items: list[str] | None, what: str = "--param") -> dict:
@@ -75,3 +61,33 @@ def check_output_file(path: str | None, suffixes=(".png", ".svg", ".pdf")) -> Pa
     except OSError as exc:
         raise ConfigError(f"output file {path!r}: cannot create its folder: {exc.strerror}") from None
     return p
+
+
+def add_planning_arguments(p, plot_help: str = "draw obstacles, start, goal and the path") -> None:
+    """The options shared by commands that plan once: scenario, planner, params, time, seed, plot."""
+    from ..planners import planner_names
+
+    p.add_argument("scenario", help="built-in scenario name or path to a .toml file")
+    p.add_argument("--planner", default="grid-apf", type=str.lower, choices=planner_names(), metavar="NAME",
+                   help=f"planner (default grid-apf): {', '.join(planner_names())}")
+    p.add_argument("--param", action="append", metavar="NAME=VALUE",
+                   help="planner parameter, repeatable (e.g. --param range=2.0)")
+    p.add_argument("--time", type=float, default=5.0, metavar="SECONDS", help="planning time limit (default 5)")
+    p.add_argument("--seed", type=int, default=None,
+                   help="seed for OMPL's random sampling (planners and randomised OMPL simplifiers)")
+    p.add_argument("--plot", metavar="FILE.png", help=plot_help)
+
+
+def check_time_limit(seconds: float) -> float:
+    if not seconds > 0:
+        raise ConfigError(f"--time must be > 0, got {seconds}")
+    return seconds
+
+
+def no_exact_solution_message(command: str, result, planner: str, time_limit: float) -> str:
+    """One stderr line for a plan that did not reach the goal."""
+    if result.solved:
+        why = f"stopped {result.approximate_gap:.2f} m short of the goal ({result.status})"
+    else:
+        why = f"found no path to the goal within {time_limit:g} s ({result.status})"
+    return f"kns-ompl {command}: error: {result.scenario}: {planner} {why}"

@@ -1,21 +1,32 @@
 """Path post-processors behind one interface: KNS, RDP and OMPL's PathSimplifier operations.
 
-Array interface (plain functions, the input is never modified)::
+Array interface (plain functions; the caller's array is never modified)::
 
     from kns_ompl import postprocess
-    short = postprocess.apply("kns", path, checker, threshold=30)      # (M, d) ndarray
+    checker = postprocess.PathChecker.from_problem(problem)
+    short = postprocess.apply("kns", path, checker, threshold=30)      # new (M, d) ndarray
     name, params = postprocess.parse_spec("rdp:epsilon=1.0")
 
-``PathGeometric`` interface (copy by default; ``in_place=True`` modifies and
-returns the given path, as OMPL's ``PathSimplifier`` does)::
+``PathGeometric`` interface (a new path by default; ``in_place=True``
+overwrites and returns the given path, as OMPL's ``PathSimplifier`` does)::
 
     out = postprocess.process_path(path_geometric, "kns-safe", checker, passes=0)
 
+Into an OMPL pipeline (:mod:`.pipeline`): :func:`postprocess_solution` (like
+``SimpleSetup.simplifySolution``), :class:`PostProcessedPlanner` and
+:func:`wrapped_allocator` (for ``ompl.tools.Benchmark``).
+
 ``checker`` is a :class:`PathChecker` (a collision world and, for the OMPL
-entries, the problem's ``SpaceInformation``).
+entries, the problem's ``SpaceInformation``). Built-in entries: ``none``,
+``kns``, ``kns-safe``, ``rdp``, ``ompl-reduce``, ``ompl-shortcut``,
+``ompl-rope``, ``ompl-max``, ``ompl-bspline``; plug-ins come through the
+entry-point group :data:`ENTRY_POINT_GROUP`. Measures of a result:
+:func:`kns_ompl.postprocess.evaluate.evaluate`.
 """
 
 from __future__ import annotations
+
+from typing import Iterable
 
 import numpy as np
 
@@ -25,39 +36,99 @@ from ._registry import ENTRY_POINT_GROUP, Param, PostProcessor, get, names, regi
 
 __all__ = [
     "PathChecker", "Param", "PostProcessor", "register", "get", "names", "apply", "parse_spec",
-    "process_path", "ENTRY_POINT_GROUP",
+    "parse_spec_list", "format_spec", "process_path", "warm_up", "ENTRY_POINT_GROUP",
+    "postprocess_solution", "PostProcessedPlanner", "wrapped_allocator",
 ]
 
 
-@register("none", description="the raw path, unchanged")
+@register("none", description="the raw path, unchanged (a copy)")
 def _identity(path, checker=None):
     return np.array(path, dtype=float, copy=True)
 
 
-def parse_spec(spec: str) -> tuple[str, dict]:
-    """``"kns:threshold=30,rule=text"`` -> ``("kns", {"threshold": 30, "rule": "text"})``.
+# Built-in entries, registered on import, in this order after "none".
+from . import kns, rdp, ompl_simplify  # noqa: E402,F401  isort: skip
 
-    The name must be registered and the parameters known to it (validated).
+
+def parse_spec_list(specs: str | Iterable[str]) -> list[tuple[str, dict]]:
+    """Parse post-processor specs: ``"kns:threshold=30,rule=text,rdp"`` -> ``[("kns", {...}), ("rdp", {})]``.
+
+    Grammar: ``specs`` is a string or a list of strings (e.g. repeated
+    ``--post`` options); each string is a comma-separated list of tokens. A
+    token ``NAME`` or ``NAME:KEY=VALUE`` starts a new spec; a token
+    ``KEY=VALUE`` (an ``=`` with no ``:`` before it) adds a parameter to the
+    spec before it in the same string. Values are numbers, ``true``/``false`` or text. Names
+    and parameters are validated against the registry (:class:`ConfigError`,
+    one line).
+
+    Returns
+    -------
+    list of (name, params)
+        ``params`` holds only the parameters given, validated and coerced.
     """
-    from ..cli._common import parse_value
+    from .._validate import parse_value
 
-    name, _, rest = str(spec).strip().partition(":")
-    pp = get(name.strip())
-    params = {}
-    for item in filter(None, (s.strip() for s in rest.split(","))):
-        key, sep, value = item.partition("=")
-        if not sep or not key.strip():
-            raise ConfigError(f"post-processor spec {spec!r}: expected NAME:KEY=VALUE[,KEY=VALUE]")
-        params[key.strip()] = parse_value(value.strip())
-    pp.resolve(params)
-    return pp.name, params
+    items = [specs] if isinstance(specs, str) else list(specs)
+    raw: list[tuple[str, dict]] = []
+    for item in items:
+        first = len(raw)
+        for token in (t.strip() for t in str(item).split(",")):
+            if not token:
+                raise ConfigError(f"post-processor list {item!r}: empty entry")
+            head, eq, value = token.partition("=")
+            if eq and ":" not in head:  # KEY=VALUE continues the previous spec
+                if len(raw) == first:
+                    raise ConfigError(f"post-processor list {item!r}: parameter {token!r} comes before any name")
+                key = head
+            else:
+                name, colon, rest = token.partition(":")
+                raw.append((name.strip(), {}))
+                if not colon:
+                    continue
+                key, eq, value = rest.partition("=")
+            if not key.strip() or not eq or not value.strip():
+                raise ConfigError(f"post-processor spec {token!r}: expected NAME[:KEY=VALUE[,KEY=VALUE...]]")
+            if key.strip() in raw[-1][1]:
+                raise ConfigError(f"post-processor spec {raw[-1][0]}: parameter {key.strip()!r} given twice")
+            raw[-1][1][key.strip()] = parse_value(value.strip())
+    out = []
+    for name, params in raw:
+        pp = get(name)
+        resolved = pp.resolve(params)
+        out.append((pp.name, {k: resolved[k] for k in params}))
+    return out
+
+
+def parse_spec(spec: str) -> tuple[str, dict]:
+    """One spec: ``"kns:threshold=30,rule=text"`` -> ``("kns", {"threshold": 30.0, "rule": "text"})``.
+
+    Same grammar as :func:`parse_spec_list`, with exactly one name.
+    """
+    specs = parse_spec_list(spec)
+    if len(specs) != 1:
+        raise ConfigError(f"post-processor spec {spec!r}: expected one post-processor, got {len(specs)}")
+    return specs[0]
+
+
+def format_spec(name: str, params: dict | None = None) -> str:
+    """Inverse of :func:`parse_spec`: ``("kns", {"threshold": 30.0})`` -> ``"kns:threshold=30"``."""
+
+    def text(v):
+        if isinstance(v, bool):
+            return str(v).lower()
+        if isinstance(v, float) and v.is_integer():
+            return str(int(v))
+        return str(v)
+
+    return name + (":" + ",".join(f"{k}={text(v)}" for k, v in params.items()) if params else "")
 
 
 def apply(name: str, path, checker: PathChecker | None = None, **params) -> np.ndarray:
     """Run post-processor ``name`` on an (N, d) waypoint array; returns a new (M, d) array.
 
     ``name`` may carry parameters (``"rdp:epsilon=0.5"``); keyword ``params``
-    override them.
+    override them. ``path`` is validated first (:class:`PathError` for a
+    wrong shape or a NaN/infinite coordinate) and never modified.
     """
     from ..ompl_adapter import as_waypoints
 
@@ -68,28 +139,44 @@ def apply(name: str, path, checker: PathChecker | None = None, **params) -> np.n
     values = pp.resolve(params)
     arr = as_waypoints(path)
     if pp.needs_checker and checker is None:
-        raise ConfigError(f"post-processor {name} needs a PathChecker (collision world / OMPL problem)")
-    out = pp.fn(np.array(arr, copy=True), checker, **values)
-    return np.asarray(out, dtype=float)
+        raise ConfigError(f"post-processor {pp.name} needs a PathChecker (collision world / OMPL problem)")
+    out = pp.fn(np.array(arr, dtype=float, copy=True), checker, **values)
+    return np.array(as_waypoints(out, arr.shape[1] or None), dtype=float)
 
 
 def process_path(path, name: str, checker: PathChecker, in_place: bool = False, **params):
     """Run post-processor ``name`` on an ``ompl.geometric.PathGeometric``.
 
     ``checker`` must carry the path's ``SpaceInformation`` (e.g.
-    ``PathChecker.from_setup(ss)``); the bindings do not expose it from the
-    path. Returns a new ``PathGeometric``; with ``in_place=True`` the given
-    path is overwritten and returned.
+    ``PathChecker.from_problem(problem)`` or ``PathChecker.from_setup(ss)``);
+    the bindings do not expose it from the path. Returns a new
+    ``PathGeometric``; with ``in_place=True`` the given path is overwritten
+    and returned.
     """
     from ..ompl_adapter import array_to_path, path_to_array
 
-    si = checker.require_si("process_path") if checker is not None else None
-    if si is None:
+    if checker is None or checker.si is None:
         raise ConfigError("process_path needs a PathChecker carrying the path's SpaceInformation")
-    out = array_to_path(si, apply(name, path_to_array(path), checker, **params))
+    si = checker.si
+    out = array_to_path(si, apply(name, path_to_array(path, si.getStateDimension()), checker, **params))
     if not in_place:
         return out
     path.clear()
     for i in range(out.getStateCount()):
         path.append(out.getState(i))
     return path
+
+
+def warm_up() -> None:
+    """Run every post-processor that needs no world once on a tiny path.
+
+    Loads (or compiles) the numba kernels, so that timing a first real call
+    does not measure the compilation.
+    """
+    tiny = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [2.0, 1.0]])
+    for name in names():
+        if not get(name).needs_checker:
+            apply(name, tiny)
+
+
+from .pipeline import PostProcessedPlanner, postprocess_solution, wrapped_allocator  # noqa: E402  isort: skip

@@ -10,8 +10,10 @@ checker cannot grow them).
 
 from __future__ import annotations
 
+import numpy as np
+
 from ..collision import World
-from ..errors import ConfigError
+from ..errors import ConfigError, PathError
 
 __all__ = ["PathChecker"]
 
@@ -58,7 +60,7 @@ class PathChecker:
             from ..ompl_adapter import array_to_state
 
             return bool(self.si.isValid(array_to_state(self.si.getStateSpace(), q)))
-        return self.require_world("validity").is_valid(q)
+        return self.require_world("validity").is_valid(_planar(q))
 
     def motion_valid(self, q0, q1) -> bool:
         """True when the straight motion q0 -> q1 is valid (OMPL's check when available)."""
@@ -67,10 +69,23 @@ class PathChecker:
 
             space = self.si.getStateSpace()
             return bool(self.si.checkMotion(array_to_state(space, q0), array_to_state(space, q1)))
-        return self.require_world("motion check").motion_valid(q0, q1)
+        return self.require_world("motion check").motion_valid(_planar(q0), _planar(q1))
+
+    def path_valid(self, path) -> bool:
+        """True when every segment of ``path`` (N, d) passes :meth:`motion_valid` (one point: :meth:`is_valid`)."""
+        if len(path) == 1:
+            return self.is_valid(path[0])
+        return len(path) > 0 and all(self.motion_valid(a, b) for a, b in zip(path[:-1], path[1:]))
 
     def inflated(self, margin: float) -> "PathChecker":
         """A checker whose obstacles are grown by ``margin`` [m] (world-based, no OMPL)."""
         if margin == 0:
             return self
         return PathChecker(self.require_world("margin").inflated(margin), None)
+
+
+def _planar(q) -> np.ndarray:
+    q = np.asarray(q, dtype=float)
+    if q.shape != (2,):
+        raise PathError(f"the collision world is planar: expected a waypoint of 2 coordinates, got shape {q.shape}")
+    return q

@@ -7,17 +7,25 @@ function needs no world). It must not modify ``path``.
 
 Register with the decorator::
 
-    @register("rdp", epsilon=Param(1.0, "m", "distance tolerance"))
+    @register("rdp", epsilon=Param(1.0, "m", "distance tolerance", minimum=0))
     def rdp(path, checker=None, epsilon=1.0): ...
 
 Third-party packages add entries through the entry-point group
-``kns_ompl.postprocessors`` (each entry point loads a module or callable
-whose import registers with :func:`register`).
+``kns_ompl.postprocessors``. An entry point may name a module whose import
+registers its functions with :func:`register`, or a plain function, which is
+then registered under the entry point's name with one :class:`Param` per
+keyword argument after ``checker`` (its default as the default). A plug-in
+that fails to load gives a warning; the built-ins stay usable.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import inspect
+import math
+import numbers
+import re
+import warnings
 from typing import Any, Callable
 
 from ..errors import ConfigError
@@ -26,12 +34,19 @@ __all__ = ["Param", "PostProcessor", "register", "get", "names", "ENTRY_POINT_GR
 
 ENTRY_POINT_GROUP = "kns_ompl.postprocessors"
 
+#: Valid post-processor names: lower case, so that they are safe in specs
+#: (``name:key=value``), file names and OMPL planner names (after ``-`` -> ``_``).
+NAME_PATTERN = re.compile(r"^[a-z][a-z0-9_-]*$")
+
 
 @dataclasses.dataclass(frozen=True)
 class Param:
     """A post-processor parameter: default value, unit and one-line meaning.
 
-    ``choices`` restricts string parameters; ``minimum``/``maximum`` bound numbers.
+    ``choices`` restricts a parameter to a few values; ``minimum``/``maximum``
+    bound numbers (inclusive). A parameter is an integer when its default is an
+    ``int`` or ``integer=True`` (for a ``None`` default, which then means
+    "not set" and is always accepted).
     """
 
     default: Any
@@ -40,41 +55,66 @@ class Param:
     choices: tuple = ()
     minimum: float | None = None
     maximum: float | None = None
+    integer: bool = False
+
+    @property
+    def is_integer(self) -> bool:
+        d = self.default
+        return self.integer or (isinstance(d, numbers.Integral) and not isinstance(d, bool))
 
     def check(self, owner: str, name: str, value):
         """Validate and coerce ``value``; :class:`ConfigError` naming ``owner:name`` otherwise."""
         where = f"post-processor {owner}: parameter {name}"
+        default = self.default
         if self.choices:
             if value not in self.choices:
                 raise ConfigError(f"{where}: {value!r} is not one of {', '.join(map(str, self.choices))}")
             return value
-        default = self.default
         if isinstance(default, bool):
             if not isinstance(value, bool):
                 raise ConfigError(f"{where}: expected true or false, got {value!r}")
             return value
-        if isinstance(default, (int, float)) or default is None:
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                if default is None and value is None:
-                    return None
-                raise ConfigError(f"{where}: expected a number, got {value!r}")
-            if value != value or value in (float("inf"), float("-inf")):
-                raise ConfigError(f"{where}: must be finite, got {value!r}")
-            if self.minimum is not None and value < self.minimum:
-                raise ConfigError(f"{where}: must be >= {self.minimum:g}, got {value!r}")
-            if self.maximum is not None and value > self.maximum:
-                raise ConfigError(f"{where}: must be <= {self.maximum:g}, got {value!r}")
-            if isinstance(default, int) and not isinstance(default, bool):
-                if float(value) != int(value):
-                    raise ConfigError(f"{where}: expected an integer, got {value!r}")
-                return int(value)
-            return float(value) if isinstance(default, float) else value
-        return value
+        if isinstance(default, str):
+            if not isinstance(value, str):
+                raise ConfigError(f"{where}: expected a string, got {value!r}")
+            return value
+        if value is None and default is None:
+            return None
+        if isinstance(value, bool) or not isinstance(value, numbers.Real):
+            raise ConfigError(f"{where}: expected a number, got {value!r}")
+        if not math.isfinite(value):
+            raise ConfigError(f"{where}: must be finite, got {value!r}")
+        if self.minimum is not None and value < self.minimum:
+            raise ConfigError(f"{where}: must be >= {self.minimum:g}, got {value!r}")
+        if self.maximum is not None and value > self.maximum:
+            raise ConfigError(f"{where}: must be <= {self.maximum:g}, got {value!r}")
+        if self.is_integer:
+            if float(value) != int(value):
+                raise ConfigError(f"{where}: expected an integer, got {value!r}")
+            return int(value)
+        return float(value)
+
+    def describe(self) -> dict:
+        """Plain-data description (for listings and JSON)."""
+        return {"default": self.default, "unit": self.unit, "help": self.help, "choices": list(self.choices),
+                "minimum": self.minimum, "maximum": self.maximum, "integer": self.is_integer}
 
 
 @dataclasses.dataclass(frozen=True)
 class PostProcessor:
-    """A registered post-processor."""
+    """A registered post-processor.
+
+    Attributes
+    ----------
+    name : str
+    fn : callable
+        ``fn(path, checker, **params) -> (M, d) ndarray``.
+    params : dict[str, Param]
+    description : str
+        One line.
+    needs_checker : bool
+        True when ``fn`` queries the world (needs a :class:`PathChecker`).
+    """
 
     name: str
     fn: Callable
@@ -93,15 +133,34 @@ class PostProcessor:
             out[key] = self.params[key].check(self.name, key, value)
         return out
 
+    def describe(self) -> dict:
+        """Plain-data description: name, description, needs_checker and each parameter."""
+        return {"name": self.name, "description": self.description, "needs_checker": self.needs_checker,
+                "params": {k: p.describe() for k, p in self.params.items()}}
+
 
 _REGISTRY: dict[str, PostProcessor] = {}
 _entry_points_loaded = False
 
 
 def register(name: str, description: str = "", needs_checker: bool = False, **params: Param):
-    """Decorator registering ``fn(path, checker, **params)`` under ``name``."""
+    """Decorator registering ``fn(path, checker, **params)`` under ``name``.
+
+    ``name`` must match :data:`NAME_PATTERN`; registering a different function
+    under a taken name is a :class:`ConfigError` (re-registering the same
+    function, e.g. on a module reload, replaces the entry).
+    """
+    if not NAME_PATTERN.match(str(name)):
+        raise ConfigError(f"post-processor name {name!r}: use lower-case letters, digits, '-' and '_'")
+    for key, param in params.items():
+        if not isinstance(param, Param):
+            raise ConfigError(f"post-processor {name}: parameter {key} must be a Param, got {param!r}")
+        param.check(name, key, param.default)
 
     def decorate(fn):
+        old = _REGISTRY.get(name)
+        if old is not None and _qualname(old.fn) != _qualname(fn):
+            raise ConfigError(f"post-processor {name!r} is already registered by {_qualname(old.fn)}")
         doc = description or ((fn.__doc__ or "").strip().splitlines() or [""])[0]
         _REGISTRY[name] = PostProcessor(name, fn, dict(params), doc, needs_checker)
         return fn
@@ -109,30 +168,47 @@ def register(name: str, description: str = "", needs_checker: bool = False, **pa
     return decorate
 
 
-def _load_entry_points() -> None:
+def _qualname(fn) -> str:
+    return f"{getattr(fn, '__module__', '?')}.{getattr(fn, '__qualname__', repr(fn))}"
+
+
+def _register_plain_function(name: str, fn: Callable) -> None:
+    """Register a plug-in function found through an entry point, its keyword defaults as parameters."""
+    signature = inspect.signature(fn)
+    params = {p.name: Param(p.default) for p in list(signature.parameters.values())[2:]
+              if p.default is not inspect.Parameter.empty}
+    register(name, **params)(fn)
+
+
+def _load_entry_points(reload: bool = False) -> None:
+    """Import the plug-ins of :data:`ENTRY_POINT_GROUP` once (again with ``reload=True``)."""
     global _entry_points_loaded
-    if _entry_points_loaded:
+    if _entry_points_loaded and not reload:
         return
     _entry_points_loaded = True
     from importlib.metadata import entry_points
 
     for ep in entry_points(group=ENTRY_POINT_GROUP):
         try:
-            ep.load()
+            obj = ep.load()
+            registered = {_qualname(pp.fn) for pp in _REGISTRY.values()}
+            if callable(obj) and not inspect.ismodule(obj) and _qualname(obj) not in registered:
+                _register_plain_function(ep.name, obj)
         except Exception as exc:  # a broken plug-in must not break the built-ins
-            raise ConfigError(f"post-processor plug-in {ep.name!r} ({ep.value}) failed to load: {exc}") from None
+            warnings.warn(f"post-processor plug-in {ep.name!r} ({ep.value}) failed to load: "
+                          f"{type(exc).__name__}: {exc}", RuntimeWarning, stacklevel=2)
 
 
 def names() -> list[str]:
-    """Registered post-processor names, in registration order."""
+    """Registered post-processor names, in registration order (built-ins first)."""
     _load_entry_points()
     return list(_REGISTRY)
 
 
 def get(name: str) -> PostProcessor:
-    """The post-processor ``name``; :class:`ConfigError` listing the valid names otherwise."""
+    """The post-processor ``name`` (case-insensitive); :class:`ConfigError` listing the valid names otherwise."""
     _load_entry_points()
     try:
-        return _REGISTRY[name]
+        return _REGISTRY[str(name).strip().lower()]
     except KeyError:
         raise ConfigError(f"unknown post-processor {name!r}; valid: {', '.join(_REGISTRY)}") from None

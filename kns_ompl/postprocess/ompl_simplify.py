@@ -1,0 +1,120 @@
+"""OMPL's ``PathSimplifier`` operations as registry entries ``ompl-reduce`` ... ``ompl-bspline``.
+
+Each entry builds an ``og.PathGeometric`` on the checker's
+``SpaceInformation`` (the problem's, so motions are checked exactly as the
+planner checks them), runs one real ``og.PathSimplifier(si)`` operation with
+OMPL's parameters and defaults, and returns the waypoints. The simplifier is
+built without a goal, so the end points never move.
+
+=================  =======================  ==========================================
+entry              OMPL operation           randomised
+=================  =======================  ==========================================
+``ompl-reduce``    ``reduceVertices``       yes (OMPL's RNG)
+``ompl-shortcut``  ``partialShortcutPath``  yes (OMPL 2.x name of ``shortcutPath``)
+``ompl-rope``      ``ropeShortcutPath``     no
+``ompl-max``       ``simplifyMax``          yes (reduce, shortcut, collapse, B-spline)
+``ompl-bspline``   ``smoothBSpline``        no (adds waypoints)
+=================  =======================  ==========================================
+
+The randomised operations draw from OMPL's random number generator: give
+``seed`` (or call :func:`kns_ompl.ompl_adapter.seed_ompl` first) for
+repeatable results.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+from ompl import geometric as og
+
+from ..ompl_adapter import array_to_path, path_to_array, seed_ompl
+from ._checker import PathChecker
+from ._registry import Param, register
+
+__all__ = ["ompl_reduce", "ompl_shortcut", "ompl_rope", "ompl_max", "ompl_bspline", "run_simplifier"]
+
+_MAX_STEPS = Param(0, "", "maximum number of shortcut attempts; 0 = the number of states in the path (OMPL maxSteps)",
+                   minimum=0)
+_MAX_EMPTY_STEPS = Param(0, "", "stop after this many consecutive attempts that change nothing; 0 = the number of "
+                         "states in the path (OMPL maxEmptySteps)", minimum=0)
+_SEED = Param(None, "", "if set, reseed OMPL's global RNG (seed_ompl) first; this also fixes the samples of "
+              "planners created afterwards", minimum=1, integer=True)
+
+
+def run_simplifier(path, checker: PathChecker, who: str, operate: Callable, seed: int | None = None) -> np.ndarray:
+    """Run ``operate(og.PathSimplifier(si), path_geometric)`` on a copy of ``path``; returns the waypoints.
+
+    Paths of 0, 1 or 2 waypoints come back unchanged (copied): there is
+    nothing interior to simplify.
+    """
+    p = np.asarray(path, dtype=float)
+    if len(p) <= 2:
+        return p.copy()
+    si = checker.require_si(who)
+    geometric = array_to_path(si, p)
+    if seed is not None:
+        seed_ompl(seed)
+    operate(og.PathSimplifier(si), geometric)
+    return path_to_array(geometric, si.getStateDimension())
+
+
+@register("ompl-reduce", needs_checker=True, description="OMPL PathSimplifier.reduceVertices (random vertex shortcuts)",
+          max_steps=_MAX_STEPS, max_empty_steps=_MAX_EMPTY_STEPS,
+          range_ratio=Param(0.33, "", "largest shortcut, as a fraction of the number of states (OMPL rangeRatio)",
+                            minimum=0.0, maximum=1.0),
+          seed=_SEED)
+def ompl_reduce(path, checker: PathChecker, max_steps: int = 0, max_empty_steps: int = 0, range_ratio: float = 0.33,
+                seed: int | None = None) -> np.ndarray:
+    """``reduceVertices``: connect random non-consecutive waypoints, drop those in between.
+
+    Returns a subsequence of ``path`` with the same end points; valid where
+    ``path`` is valid.
+    """
+    return run_simplifier(path, checker, "ompl-reduce",
+                          lambda ps, pg: ps.reduceVertices(pg, max_steps, max_empty_steps, range_ratio), seed)
+
+
+@register("ompl-shortcut", needs_checker=True,
+          description="OMPL PathSimplifier.partialShortcutPath (random shortcuts between points on segments)",
+          max_steps=_MAX_STEPS, max_empty_steps=_MAX_EMPTY_STEPS,
+          range_ratio=Param(0.33, "", "largest shortcut, as a fraction of the path length (OMPL rangeRatio)",
+                            minimum=0.0, maximum=1.0),
+          snap_to_vertex=Param(0.005, "", "snap a sampled point to a waypoint closer than this fraction of the path "
+                               "length (OMPL snapToVertex)", minimum=0.0, maximum=1.0),
+          seed=_SEED)
+def ompl_shortcut(path, checker: PathChecker, max_steps: int = 0, max_empty_steps: int = 0, range_ratio: float = 0.33,
+                  snap_to_vertex: float = 0.005, seed: int | None = None) -> np.ndarray:
+    """``partialShortcutPath``: shortcuts between random points on the segments (may add waypoints)."""
+    return run_simplifier(
+        path, checker, "ompl-shortcut",
+        lambda ps, pg: ps.partialShortcutPath(pg, max_steps, max_empty_steps, range_ratio, snap_to_vertex), seed)
+
+
+@register("ompl-rope", needs_checker=True,
+          description="OMPL PathSimplifier.ropeShortcutPath (deterministic RRT-Rope shortcuts)",
+          delta=Param(1.0, "m", "step between consecutive states tried on the path (OMPL delta)", minimum=1e-9),
+          equivalence_tolerance=Param(0.1, "", "segments whose costs differ by less than this fraction of delta "
+                                      "count as equal (OMPL equivalenceTolerance)", minimum=0.0))
+def ompl_rope(path, checker: PathChecker, delta: float = 1.0, equivalence_tolerance: float = 0.1) -> np.ndarray:
+    """``ropeShortcutPath``: deterministic shortcuts, furthest states first (may add waypoints)."""
+    return run_simplifier(path, checker, "ompl-rope",
+                          lambda ps, pg: ps.ropeShortcutPath(pg, delta, equivalence_tolerance))
+
+
+@register("ompl-max", needs_checker=True,
+          description="OMPL PathSimplifier.simplifyMax (all shortcutting, then B-spline smoothing)", seed=_SEED)
+def ompl_max(path, checker: PathChecker, seed: int | None = None) -> np.ndarray:
+    """``simplifyMax``: OMPL's full default simplification, run to completion."""
+    return run_simplifier(path, checker, "ompl-max", lambda ps, pg: ps.simplifyMax(pg), seed)
+
+
+@register("ompl-bspline", needs_checker=True,
+          description="OMPL PathSimplifier.smoothBSpline (subdivide and smooth; adds waypoints)",
+          max_steps=Param(5, "", "number of subdivide-and-smooth steps (OMPL maxSteps)", minimum=0),
+          min_change=Param(float(np.finfo(float).eps), "m",
+                           "stop when no state moves by more than this (OMPL minChange)", minimum=0.0))
+def ompl_bspline(path, checker: PathChecker, max_steps: int = 5,
+                 min_change: float = float(np.finfo(float).eps)) -> np.ndarray:
+    """``smoothBSpline``: deterministic smoothing that keeps validity; increases the waypoint count."""
+    return run_simplifier(path, checker, "ompl-bspline", lambda ps, pg: ps.smoothBSpline(pg, max_steps, min_change))

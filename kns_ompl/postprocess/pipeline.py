@@ -1,0 +1,194 @@
+"""Post-processors inside an existing OMPL pipeline.
+
+- :func:`postprocess_solution`: post-process a ``SimpleSetup``'s solution in
+  place, as ``SimpleSetup.simplifySolution`` does with OMPL's simplifier.
+- :class:`PostProcessedPlanner`: an ``ompl.base.Planner`` that runs any OMPL
+  planner, then a post-processor, and reports the post-processed path as its
+  solution (so ``solution length`` in a benchmark log is the post-processed
+  length).
+- :func:`wrapped_allocator`: the same as a planner allocator for
+  ``ompl.tools.Benchmark.addPlannerAllocator``.
+
+Example::
+
+    bench = ompl.tools.Benchmark(problem.setup, "kns")
+    bench.addPlannerAllocator(wrapped_allocator("rrtconnect", "kns-safe", passes=0))
+    # logs planner "geometric_RRTConnect_kns_safe"
+"""
+
+from __future__ import annotations
+
+import re
+import time
+from typing import Callable
+
+from ompl import base as ob
+from ompl import geometric as og
+
+from ..errors import ConfigError, PlanningError
+from ..planners import make_planner
+from . import parse_spec, process_path
+from ._checker import PathChecker
+from ._registry import get
+
+__all__ = ["postprocess_solution", "PostProcessedPlanner", "wrapped_allocator", "wrapped_name"]
+
+PlannerLike = str | ob.Planner | Callable[[ob.SpaceInformation], ob.Planner]
+
+
+def postprocess_solution(simple_setup: og.SimpleSetup, post: str, checker: PathChecker | None = None,
+                         **params) -> og.PathGeometric:
+    """Post-process ``simple_setup``'s solution path in place and return it.
+
+    Parameters
+    ----------
+    simple_setup : og.SimpleSetup
+        After a successful ``solve``.
+    post : str
+        Registry name, optionally with parameters (``"kns:threshold=45"``).
+    checker : PathChecker, optional
+        Default: ``PathChecker.from_setup(simple_setup)`` (its SpaceInformation
+        and, if its validity checker carries one, its collision world).
+    **params
+        Post-processor parameters (override those in ``post``).
+
+    Raises
+    ------
+    PlanningError
+        When the setup has no solution path.
+    """
+    if not simple_setup.haveSolutionPath():
+        raise PlanningError(f"cannot post-process with {post}: the SimpleSetup has no solution path")
+    checker = checker or PathChecker.from_setup(simple_setup)
+    return process_path(simple_setup.getSolutionPath(), post, checker, in_place=True, **params)
+
+
+def wrapped_name(planner_name: str, post: str) -> str:
+    """Name of a wrapped planner: ``("RRTConnect", "kns-safe")`` -> ``"RRTConnect_kns_safe"``.
+
+    Letters, digits and ``_`` only, so it is a single safe token in OMPL
+    benchmark logs (written as ``geometric_<name>``), SQL and file names.
+    """
+    return re.sub(r"[^A-Za-z0-9_]", "_", f"{planner_name}_{post}")
+
+
+def _resolve_post(post: str, params: dict) -> tuple[str, dict]:
+    name, spec_params = parse_spec(post) if ":" in str(post) else (get(post).name, {})
+    merged = {**spec_params, **params}
+    get(name).resolve(merged)  # fail now, not inside a benchmark run
+    return name, merged
+
+
+class PostProcessedPlanner(ob.Planner):
+    """Run ``planner``, then post-processor ``post``; the post-processed path is the solution.
+
+    Parameters
+    ----------
+    si : ob.SpaceInformation
+    planner : str, ob.Planner or callable
+        A planner registry name (``"rrtconnect"``, ``"grid-apf"``), a planner
+        instance on ``si``, or an allocator ``si -> planner``.
+    post : str
+        Post-processor name, optionally with parameters (``"kns:threshold=45"``).
+    checker : PathChecker, optional
+        Default ``PathChecker(None, si)`` (world from ``si``'s validity checker).
+    planner_params : dict, optional
+        Parameters for a planner given by name (``{"range": 2.0}``).
+    name : str, optional
+        Default :func:`wrapped_name` of the inner planner and ``post``.
+    **params
+        Post-processor parameters.
+
+    Notes
+    -----
+    The time of :meth:`solve` (and so a benchmark's ``time``) includes the
+    post-processing. Approximate solutions are post-processed too and keep
+    their goal difference (the end points do not move). After each solve
+    :attr:`last_run` holds ``raw_length`` [m], ``raw_waypoints``,
+    ``post_length`` [m], ``post_waypoints`` and ``post_time`` [s] (empty when
+    the inner planner found nothing), e.g. for a benchmark post-run event.
+    ``getPlannerData`` is not forwarded (overriding it from Python aborts
+    inside ``ompl.tools.Benchmark`` with OMPL 2.0.1), so a benchmark logs
+    ``graph states`` 0 for a wrapped planner; read ``wrapper.inner``'s data
+    directly instead.
+    """
+
+    def __init__(self, si: ob.SpaceInformation, planner: PlannerLike, post: str,
+                 checker: PathChecker | None = None, planner_params: dict | None = None,
+                 name: str | None = None, **params):
+        inner = _make_inner(si, planner, planner_params)
+        post_name, post_params = _resolve_post(post, params)
+        super().__init__(si, name or wrapped_name(inner.getName(), post_name))
+        self.inner = inner
+        self.post = post_name
+        self.post_params = post_params
+        self.checker = checker or PathChecker(None, si)
+        self.last_run: dict = {}
+
+    def setup(self):
+        super().setup()
+        pdef = self.getProblemDefinition()
+        if pdef is not None:
+            self.inner.setProblemDefinition(pdef)
+            self.inner.setup()
+
+    def clear(self):
+        super().clear()
+        self.inner.clear()
+        self.last_run = {}
+
+    def solve(self, ptc):
+        pdef = self.getProblemDefinition()
+        self.inner.setProblemDefinition(pdef)
+        status = self.inner.solve(ptc)
+        self.last_run = {}
+        if status.getStatus() not in (ob.PlannerStatus.EXACT_SOLUTION, ob.PlannerStatus.APPROXIMATE_SOLUTION):
+            return status
+        raw = pdef.getSolutionPath()
+        approximate = bool(pdef.hasApproximateSolution())
+        difference = float(pdef.getSolutionDifference())
+        raw_length, raw_count = float(raw.length()), int(raw.getStateCount())
+        t0 = time.perf_counter()
+        out = process_path(raw, self.post, self.checker, **self.post_params)
+        elapsed = time.perf_counter() - t0
+        pdef.clearSolutionPaths()
+        pdef.addSolutionPath(out, approximate, difference if approximate else 0.0, self.getName())
+        self.last_run = {"raw_length": raw_length, "raw_waypoints": raw_count, "post_length": float(out.length()),
+                         "post_waypoints": int(out.getStateCount()), "post_time": elapsed}
+        return status
+
+
+def _make_inner(si, planner: PlannerLike, planner_params: dict | None) -> ob.Planner:
+    if isinstance(planner, str):
+        return make_planner(planner, si, **(planner_params or {}))
+    if planner_params:
+        raise ConfigError("planner_params apply only to a planner given by name")
+    if isinstance(planner, ob.Planner):
+        return planner
+    if callable(planner):
+        return planner(si)
+    raise ConfigError(f"planner must be a name, an ompl.base.Planner or an allocator, got {planner!r}")
+
+
+def wrapped_allocator(planner: str | Callable[[ob.SpaceInformation], ob.Planner], post: str,
+                      checker: PathChecker | None = None, planner_params: dict | None = None,
+                      name: str | None = None, **params) -> Callable[[ob.SpaceInformation], ob.Planner]:
+    """An allocator ``si -> PostProcessedPlanner`` for ``ompl.tools.Benchmark.addPlannerAllocator``.
+
+    ``planner`` is a planner registry name or an allocator (a new inner
+    planner per call); the post-processor and its parameters are validated
+    now, so a typo fails before the benchmark starts.
+    """
+    if isinstance(planner, ob.Planner):
+        raise ConfigError("wrapped_allocator needs a planner name or an allocator, not a planner instance")
+    if isinstance(planner, str):
+        from ..planners import allocator
+
+        allocator(planner)  # validates the name
+    _resolve_post(post, params)
+
+    def allocate(si):
+        return PostProcessedPlanner(si, planner, post, checker=checker, planner_params=planner_params, name=name,
+                                    **params)
+
+    return allocate

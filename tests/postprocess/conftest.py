@@ -1,0 +1,52 @@
+"""Fixtures for the post-processor tests: SE07 paths from two OMPL planners, small hand-made worlds."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from kns_ompl.collision import World
+from kns_ompl.ompl_adapter import array_to_path, seed_ompl
+from kns_ompl.planning import plan
+from kns_ompl.postprocess import PathChecker
+
+PLANNERS = ("grid-apf", "rrtconnect")
+
+
+@pytest.fixture(scope="session")
+def se07_plans():
+    """``{planner: (problem, raw path (N, 2))}`` on SE07 (13 disc obstacles), exact and valid."""
+    out = {}
+    for planner in PLANNERS:
+        seed_ompl(7)
+        result, problem = plan("SE07", planner, time_limit=5.0)
+        assert result.exact and problem.world.path_valid(result.path)
+        out[planner] = (problem, result.path)
+    return out
+
+
+@pytest.fixture(params=PLANNERS)
+def se07(request, se07_plans):
+    """One planner's SE07 plan: ``(planner, problem, checker, raw array, fresh PathGeometric)``."""
+    problem, path = se07_plans[request.param]
+    return request.param, problem, PathChecker.from_problem(problem), path, array_to_path(problem.si, path)
+
+
+@pytest.fixture
+def disc_world():
+    """A point robot and one disc of radius 0.5 at (1, 1); no bounds."""
+    return World(discs=[(1.0, 1.0, 0.5)], robot_radius=0.0, resolution=0.01)
+
+
+@pytest.fixture(scope="session")
+def is_subsequence():
+    """``is_subsequence(sub, full)``: True when the rows of ``sub`` appear in ``full`` in order."""
+
+    def check(sub, full) -> bool:
+        j = 0
+        for row in np.asarray(full):
+            if j < len(sub) and np.array_equal(row, sub[j]):
+                j += 1
+        return j == len(sub)
+
+    return check
