@@ -1,0 +1,33 @@
+"""``kns-ompl report DB``: summary table per planner x post-processor, and box plots as PNGs."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ._common import print_json
+
+
+def register(sub) -> None:
+    p = sub.add_parser("report", help="summarise a benchmark database (table and box plots)",
+                       description="Print mean, median and IQR of path length and time (and the means of the "
+                                   "other measures) per experiment, planner and post-processor, and write one "
+                                   "PNG of box plots per experiment.")
+    p.add_argument("db", help="benchmark database (benchmark.db)")
+    p.add_argument("--out", metavar="DIR", help="folder for the PNGs (default: the database's folder)")
+    p.add_argument("--json", action="store_true", help="print the summary as a JSON list instead of a table")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from ..harness import format_table, plot_report, summarize
+
+    rows = summarize(args.db)
+    out = Path(args.out) if args.out else Path(args.db).resolve().parent
+    pngs = plot_report(args.db, out)
+    if args.json:
+        print_json(rows)
+        return 0
+    print(format_table(rows))
+    for png in pngs:
+        print(f"plot {png}")
+    return 0

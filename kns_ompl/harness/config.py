@@ -1,0 +1,285 @@
+"""Benchmark configuration files: scenarios x planners x post-processors, runs, limits and a seed.
+
+The format (TOML, or YAML with PyYAML) is documented in ``docs/benchmark.md``;
+:func:`load_config` validates every field and raises
+:class:`~kns_ompl.errors.ConfigError` with one line naming the file and the
+field, the way scenario files report mistakes::
+
+    name = "smoke"
+    runs = 3                      # runs per planner and scenario
+    time_limit = 0.5              # [s] per run
+    memory_limit = 1024           # [MB] per run
+    seed = 1
+    scenarios = ["SE01", "worlds/corridor.toml"]    # built-in names or files (relative to this file)
+    planners = ["grid-apf", { name = "rrtconnect", label = "RRTConnect_r5", params = { range = 5.0 } }]
+    postprocessors = ["kns", "rdp:epsilon=0.5", { name = "kns-safe", params = { margin = 0.2 } }]
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+from pathlib import Path
+
+from .._validate import Reader, load_toml_or_yaml
+from ..errors import ConfigError, KnsError
+from ..scenario import Scenario, load_scenario
+from .properties import BASE_PROPERTIES, column_of, post_prefix, post_property_names
+from .runner import DEFAULT_MEMORY_LIMIT, DEFAULT_RUNS, DEFAULT_SEED, DEFAULT_TIME_LIMIT, Request
+
+__all__ = ["BenchmarkConfig", "PlannerSpec", "PostSpec", "load_config", "config_from_dict"]
+
+_TOP_FIELDS = frozenset({"name", "description", "scenarios", "planners", "postprocessors", "runs",
+                         "time_limit", "memory_limit", "seed"})
+_ENTRY_FIELDS = frozenset({"name", "label", "params"})
+_SCENARIO_FIELDS = frozenset({"scenario", "label"})
+
+# OMPL reads a planner name as one line and an experiment name as one word; SQLite column
+# names are built from post-processor labels, so those start with a letter.
+_PLANNER_LABEL = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
+_EXPERIMENT_LABEL = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
+_POST_LABEL = re.compile(r"^[A-Za-z][A-Za-z0-9_-]*$")
+
+
+@dataclasses.dataclass(frozen=True)
+class PlannerSpec:
+    """One planner configuration.
+
+    Attributes
+    ----------
+    name : str
+        Registry name (:func:`kns_ompl.planners.planner_names`), lower case.
+    params : dict
+        Parameters applied through the planner's setters, after the scenario's own.
+    label : str
+        The OMPL planner name (``setName``); the log and Planner Arena show
+        ``geometric_<label>``. Unique within a config.
+    """
+
+    name: str
+    params: dict
+    label: str
+
+
+@dataclasses.dataclass(frozen=True)
+class PostSpec:
+    """One post-processor configuration.
+
+    Attributes
+    ----------
+    name : str
+        Registry name (:func:`kns_ompl.postprocess.names`).
+    params : dict
+        Parameters given in the config (validated); defaults fill the rest.
+    label : str
+        Names its run properties: ``prefix`` is the label in lower case with
+        ``-`` and ``_`` as spaces (``kns-safe`` -> ``"kns safe length REAL"``).
+    resolved : dict
+        All parameters with defaults filled in (recorded in the setup text).
+    """
+
+    name: str
+    params: dict
+    label: str
+    resolved: dict
+
+    @property
+    def prefix(self) -> str:
+        return post_prefix(self.label)
+
+
+@dataclasses.dataclass(frozen=True)
+class BenchmarkConfig:
+    """A validated benchmark configuration.
+
+    Attributes
+    ----------
+    source : str
+        The file it came from (or ``"<config>"``).
+    name : str
+        Benchmark name (default: the file name without suffix).
+    scenarios : tuple of (label, Scenario)
+        One OMPL experiment each; ``label`` is the experiment name (one word).
+    planners : tuple of PlannerSpec
+    postprocessors : tuple of PostSpec
+        ``none`` (the raw path) first, always.
+    request : Request
+        Runs per planner and scenario, time limit [s], memory limit [MB] and the
+        seed every run's seed derives from (also as ``runs``, ``time_limit``,
+        ``memory_limit``, ``seed``).
+    """
+
+    source: str
+    name: str
+    scenarios: tuple
+    planners: tuple
+    postprocessors: tuple
+    request: Request = Request()
+    description: str = ""
+
+    runs = property(lambda self: self.request.runs)
+    time_limit = property(lambda self: self.request.time_limit)
+    memory_limit = property(lambda self: self.request.memory_limit)
+    seed = property(lambda self: self.request.seed)
+
+    @property
+    def run_count(self) -> int:
+        """Total number of runs: scenarios x planners x runs."""
+        return len(self.scenarios) * len(self.planners) * self.runs
+
+
+def load_config(path) -> BenchmarkConfig:
+    """Read and validate a benchmark config file (``.toml``, ``.yaml``/``.yml``).
+
+    Scenario files are resolved relative to the config file's folder.
+
+    Raises
+    ------
+    ConfigError
+        One line ``"<file>: <field>: <problem>"``.
+    """
+    path = Path(path)
+    data = load_toml_or_yaml(path, ConfigError)
+    return config_from_dict(data, source=str(path), base_dir=path.parent, default_name=path.stem)
+
+
+def config_from_dict(data: dict, source: str = "<config>", base_dir=".", default_name: str = "benchmark"
+                     ) -> BenchmarkConfig:
+    """Validate a parsed config mapping; see :func:`load_config`."""
+    r = Reader(source, ConfigError)
+    if not isinstance(data, dict):
+        raise ConfigError(f"{source}: top level must be a table")
+    r.reject_unknown(data, _TOP_FIELDS)
+    name = r.string(data, "name", default=default_name)
+    description = r.string(data, "description", default="")
+    runs = r.integer(data, "runs", default=DEFAULT_RUNS, minimum=1)
+    time_limit = r.number(data, "time_limit", default=DEFAULT_TIME_LIMIT, minimum=0.0, exclusive_minimum=True)
+    memory_limit = r.number(data, "memory_limit", default=DEFAULT_MEMORY_LIMIT, minimum=0.0,
+                            exclusive_minimum=True)
+    seed = r.integer(data, "seed", default=DEFAULT_SEED, minimum=0)
+    scenarios = _read_scenarios(r, data, Path(base_dir))
+    planners = _read_planners(r, data, scenarios[0][1])
+    posts = _read_postprocessors(r, data)
+    return BenchmarkConfig(source=source, name=name, description=description, scenarios=scenarios,
+                           planners=planners, postprocessors=posts,
+                           request=Request(time_limit=time_limit, memory_limit=memory_limit, runs=runs, seed=seed))
+
+
+def _entries(r: Reader, data: dict, key: str, required: bool = True) -> list:
+    items = r.array(data, key) if required or key in data else []
+    if required and not items:
+        raise r.fail(key, "empty; list at least one")
+    return items
+
+
+def _entry(r: Reader, item, where: str, example: str) -> tuple[str, str | None, dict]:
+    """A list entry given as ``"name"`` or ``{ name = ..., label = ..., params = {...} }``."""
+    if isinstance(item, str):
+        return item, None, {}
+    if not isinstance(item, dict):
+        raise r.fail(where, f"expected a name or a table such as {example}")
+    r.reject_unknown(item, _ENTRY_FIELDS, where)
+    label = r.string(item, "label", where, default=None) if "label" in item else None
+    return r.string(item, "name", where), label, r.table(item, "params", where, default={})
+
+
+def _read_scenarios(r: Reader, data: dict, base_dir: Path) -> tuple:
+    out, seen = [], {}
+    for i, item in enumerate(_entries(r, data, "scenarios")):
+        where = f"scenarios[{i}]"
+        if isinstance(item, dict):
+            r.reject_unknown(item, _SCENARIO_FIELDS, where)
+            ref = r.string(item, "scenario", where)
+            label = r.string(item, "label", where, default=None) if "label" in item else None
+        elif isinstance(item, str):
+            ref, label = item, None
+        else:
+            raise r.fail(where, 'expected a scenario name or file, or { scenario = "SE04", label = "SE04b" }')
+        try:
+            scenario = load_scenario(_scenario_ref(ref, base_dir))
+        except KnsError as exc:
+            raise r.fail(where, str(exc)) from None
+        label = label if label is not None else scenario.name
+        if not _EXPERIMENT_LABEL.match(label):
+            raise r.fail(where, f"experiment name {label!r} must be one word of letters, digits, '_', '.', "
+                                "'+' or '-' (OMPL logs read it as one word); give a label")
+        if label in seen:
+            raise r.fail(where, f"experiment {label!r} is already scenarios[{seen[label]}]; give one a distinct label")
+        seen[label] = i
+        out.append((label, scenario))
+    return tuple(out)
+
+
+def _scenario_ref(ref: str, base_dir: Path):
+    """A built-in name stays a name; anything with a suffix or a folder is a path relative to ``base_dir``."""
+    path = Path(ref)
+    if path.suffix or len(path.parts) > 1:
+        return path if path.is_absolute() else base_dir / path
+    return ref
+
+
+def _read_planners(r: Reader, data: dict, probe: Scenario) -> tuple:
+    from ..ompl_adapter import make_problem
+    from ..planners import PLANNERS, make_planner
+
+    si = make_problem(probe).si
+    out, seen = [], {}
+    for i, item in enumerate(_entries(r, data, "planners")):
+        where = f"planners[{i}]"
+        name, label, params = _entry(r, item, where, '{ name = "rrtconnect", params = { range = 5.0 } }')
+        key = name.strip().lower()
+        if key not in PLANNERS:
+            raise r.fail(f"{where}.name" if isinstance(item, dict) else where,
+                         f"unknown planner {name!r}; valid: {', '.join(PLANNERS)}")
+        try:
+            instance = make_planner(key, si, **params)
+        except KnsError as exc:
+            raise r.fail(f"{where}.params", str(exc)) from None
+        label = label if label is not None else instance.getName()
+        if not _PLANNER_LABEL.match(label):
+            raise r.fail(f"{where}.label", f"{label!r} must be letters, digits, '_', '.', '+' or '-', "
+                                           "starting with a letter or digit")
+        if label in seen:
+            raise r.fail(where, f"planner name {label!r} is already planners[{seen[label]}]; "
+                                "give one a distinct label")
+        seen[label] = i
+        out.append(PlannerSpec(key, dict(params), label))
+    return tuple(out)
+
+
+def _read_postprocessors(r: Reader, data: dict) -> tuple:
+    from .. import postprocess
+
+    specs = []
+    for i, item in enumerate(_entries(r, data, "postprocessors", required=False)):
+        where = f"postprocessors[{i}]"
+        try:
+            if isinstance(item, str):
+                name, params = postprocess.parse_spec(item)
+                label = None
+            else:
+                name, label, params = _entry(r, item, where, '{ name = "kns", params = { threshold = 30 } }')
+                name = postprocess.get(name).name
+            resolved = postprocess.get(name).resolve(params)
+        except KnsError as exc:
+            raise r.fail(where, str(exc)) from None
+        label = label if label is not None else name
+        if not _POST_LABEL.match(label):
+            raise r.fail(f"{where}.label", f"{label!r} must start with a letter and hold only letters, digits, "
+                                           "'-' and '_' (it names the run properties)")
+        specs.append((where, PostSpec(name, dict(params), label, resolved)))
+    if not any(s.name == "none" for _, s in specs):
+        specs.insert(0, ("postprocessors", PostSpec("none", {}, "none", {})))
+    taken = {_column(p): "a property of every run" for p in BASE_PROPERTIES}
+    for where, spec in specs:
+        for prop in post_property_names(spec.prefix):
+            if _column(prop) in taken:
+                raise r.fail(where, f"label {spec.label!r} gives the property {prop!r}, which clashes with "
+                                    f"{taken[_column(prop)]}; give a distinct label")
+            taken[_column(prop)] = f"the post-processor labelled {spec.label!r}"
+    return tuple(s for _, s in sorted(specs, key=lambda ws: ws[1].name != "none"))
+
+
+def _column(prop: str) -> str:
+    """SQLite column of a property, in lower case (SQLite compares column names case-insensitively)."""
+    return column_of(prop)[0].lower()

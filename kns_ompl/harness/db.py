@@ -1,0 +1,316 @@
+"""The benchmark database: the SQLite schema that ``ompl.tools.readBenchmarkLog`` creates, written run by run.
+
+Tables ``experiments``, ``plannerConfigs``, ``enums``, ``runs`` and
+``progress``, created with OMPL's own statements; run properties and
+experiment properties become columns as they first appear (``ALTER TABLE ...
+ADD``), as OMPL's script does, so Planner Arena opens the file unchanged.
+
+Every run is one transaction: its experiment and planner rows (when they are
+new), any new columns, the run row and the experiment's total time commit
+together or not at all, so a killed process leaves a database that holds
+exactly the runs that finished. Rows of other experiments are never changed.
+This module reads and writes SQLite only; it knows nothing about OMPL.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+import sqlite3
+from pathlib import Path
+
+from .properties import column_of, property_of
+
+__all__ = ["SCHEMA", "ExperimentRecord", "PlannerRecord", "BenchmarkDB", "settings_text", "parse_settings"]
+
+#: ``readBenchmarkLog``'s CREATE statements, verbatim.
+SCHEMA = """CREATE TABLE IF NOT EXISTS experiments
+        (id INTEGER PRIMARY KEY AUTOINCREMENT, name VARCHAR(512),
+        totaltime REAL, timelimit REAL, memorylimit REAL, runcount INTEGER,
+        version VARCHAR(128), hostname VARCHAR(1024), cpuinfo TEXT,
+        date DATETIME, seed VARCHAR(24), setup TEXT);
+        CREATE TABLE IF NOT EXISTS plannerConfigs
+        (id INTEGER PRIMARY KEY AUTOINCREMENT,
+        name VARCHAR(512) NOT NULL, settings TEXT);
+        CREATE TABLE IF NOT EXISTS enums
+        (name VARCHAR(512), value INTEGER, description TEXT,
+        PRIMARY KEY (name, value));
+        CREATE TABLE IF NOT EXISTS runs
+        (id INTEGER PRIMARY KEY AUTOINCREMENT, experimentid INTEGER, plannerid INTEGER,
+        FOREIGN KEY (experimentid) REFERENCES experiments(id) ON DELETE CASCADE,
+        FOREIGN KEY (plannerid) REFERENCES plannerConfigs(id) ON DELETE CASCADE);
+        CREATE TABLE IF NOT EXISTS progress
+        (runid INTEGER, time REAL, PRIMARY KEY (runid, time),
+        FOREIGN KEY (runid) REFERENCES runs(id) ON DELETE CASCADE)"""
+
+EXPERIMENT_COLUMNS = ("name", "totaltime", "timelimit", "memorylimit", "runcount", "version", "hostname",
+                      "cpuinfo", "date", "seed", "setup")
+_IDENTIFIER = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+_COLUMN_TYPES = ("REAL", "INTEGER", "BOOLEAN", "ENUM", "TEXT")
+
+
+@dataclasses.dataclass
+class ExperimentRecord:
+    """An experiment row: what ``Benchmark`` writes at the top of a log.
+
+    Attributes
+    ----------
+    name : str
+        Experiment name (one word).
+    timelimit : float [s]
+    memorylimit : float [MB]
+    runcount : int
+        Runs per planner.
+    version : str
+        ``"OMPL 2.0.1"``.
+    hostname, cpuinfo, date, setup : str
+    seed : str
+    properties : dict
+        Experiment properties ``{"config_hash TEXT": value, ...}`` (OMPL's
+        ``addExperimentParameter``), one word before the type.
+    id : int or None
+        Row id once written.
+    """
+
+    name: str
+    timelimit: float
+    memorylimit: float
+    runcount: int
+    version: str
+    hostname: str
+    cpuinfo: str
+    date: str
+    seed: str
+    setup: str
+    properties: dict = dataclasses.field(default_factory=dict)
+    id: int | None = None
+
+
+@dataclasses.dataclass
+class PlannerRecord:
+    """A plannerConfigs row: ``name`` as in the log (``geometric_RRTConnect``) and its common properties."""
+
+    name: str
+    settings: dict
+    id: int | None = None
+
+
+def settings_text(settings: dict) -> str:
+    """Common properties as ``readBenchmarkLog`` stores them: ``"k = v\\n;"`` per property, sorted."""
+    return "".join(f"{k} = {v}\n;" for k, v in sorted(settings.items()))
+
+
+def parse_settings(text: str | None) -> list[str]:
+    """The ``"k = v"`` lines of a plannerConfigs ``settings`` value."""
+    return [line for line in (text or "").split("\n;") if line]
+
+
+class BenchmarkDB:
+    """A Planner Arena database, opened for writing runs one by one and for reading them back.
+
+    Parameters
+    ----------
+    path : path
+        Created with OMPL's schema when missing; an existing database keeps its rows.
+    enums : dict, optional
+        ``{"status": [description of value 0, 1, ...]}``, inserted when the database
+        has no rows for that enum yet (as ``readBenchmarkLog`` does).
+    timeout : float [s]
+        How long to wait for another process's write lock.
+    """
+
+    def __init__(self, path, enums: dict | None = None, timeout: float = 60.0, readonly: bool = False):
+        self.path = Path(path)
+        self.readonly = readonly
+        if readonly:
+            self.conn = sqlite3.connect(f"{self.path.resolve().as_uri()}?mode=ro", uri=True, timeout=timeout,
+                                        isolation_level=None)
+            return
+        self.conn = sqlite3.connect(self.path, timeout=timeout, isolation_level=None)
+        self.conn.execute("PRAGMA foreign_keys = ON")
+        # A commit per run must be cheap: write-ahead log without a sync per commit. It survives a
+        # killed process (not a power cut mid-commit); close() folds the log back into the file.
+        self.conn.execute("PRAGMA journal_mode = WAL")
+        self.conn.execute("PRAGMA synchronous = NORMAL")
+        with self._transaction():
+            for statement in SCHEMA.split(";"):
+                self.conn.execute(statement)
+            for name, descriptions in (enums or {}).items():
+                if self.conn.execute("SELECT 1 FROM enums WHERE name = ?", (name,)).fetchone() is None:
+                    self.conn.executemany("INSERT INTO enums VALUES (?, ?, ?)",
+                                          [(name, i, d) for i, d in enumerate(descriptions)])
+
+    def close(self) -> None:
+        """Close; a writer first folds the write-ahead log into the file and returns it to OMPL's
+        (rollback-journal) mode, so ``benchmark.db`` alone holds everything."""
+        if not self.readonly:
+            try:
+                self.conn.execute("PRAGMA wal_checkpoint(TRUNCATE)")
+                self.conn.execute("PRAGMA journal_mode = DELETE")
+            except sqlite3.OperationalError:  # another connection is open; it finishes the job
+                pass
+        self.conn.close()
+
+    def __enter__(self) -> "BenchmarkDB":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    # -- writing -----------------------------------------------------------------------------
+    def _transaction(self):
+        return _Transaction(self.conn)
+
+    def _columns(self, table: str) -> dict[str, str]:
+        return {row[1]: row[2] for row in self.conn.execute(f"PRAGMA table_info({table})")}
+
+    def _add_columns(self, table: str, wanted: list[tuple[str, str]]) -> None:
+        have = {c.lower() for c in self._columns(table)}
+        for column, kind in wanted:
+            if not _IDENTIFIER.match(column) or kind not in _COLUMN_TYPES:
+                raise ValueError(f"not a valid property column: {column!r} {kind!r}")
+            if column.lower() not in have:
+                self.conn.execute(f"ALTER TABLE {table} ADD {column} {kind}")
+                have.add(column.lower())
+
+    def add_run(self, experiment: ExperimentRecord, planner: PlannerRecord, properties: dict,
+                seconds: float = 0.0) -> int:
+        """Commit one run (and its experiment and planner rows if not yet written); returns the run id.
+
+        ``properties`` maps ``"name TYPE"`` to a value (None = NULL); ``seconds`` is
+        added to the experiment's total time.
+        """
+        props = sorted((column_of(name), value) for name, value in properties.items())
+        new_experiment = experiment.id is None
+        new_planner = planner.id is None
+        try:
+            with self._transaction():
+                if new_experiment:
+                    experiment.id = self._insert_experiment(experiment)
+                if new_planner:
+                    planner.id = self._planner_id(planner)
+                self._add_columns("runs", [col for col, _ in props])
+                names = ["experimentid", "plannerid"] + [col[0] for col, _ in props]
+                cursor = self.conn.execute(
+                    f"INSERT INTO runs ({','.join(names)}) VALUES ({','.join('?' * len(names))})",
+                    [experiment.id, planner.id] + [value for _, value in props])
+                self.conn.execute("UPDATE experiments SET totaltime = totaltime + ? WHERE id = ?",
+                                  (float(seconds), experiment.id))
+                return cursor.lastrowid
+        except BaseException:
+            if new_experiment:
+                experiment.id = None
+            if new_planner:
+                planner.id = None
+            raise
+
+    def _insert_experiment(self, e: ExperimentRecord) -> int:
+        extra = [(column_of(name), value) for name, value in sorted(e.properties.items())]
+        self._add_columns("experiments", [col for col, _ in extra])
+        names = list(EXPERIMENT_COLUMNS) + [col[0] for col, _ in extra]
+        values = [e.name, 0.0, e.timelimit, e.memorylimit, e.runcount, e.version, e.hostname, e.cpuinfo,
+                  e.date, e.seed, e.setup] + [value for _, value in extra]
+        cursor = self.conn.execute(
+            f"INSERT INTO experiments ({','.join(names)}) VALUES ({','.join('?' * len(names))})", values)
+        return cursor.lastrowid
+
+    def _planner_id(self, planner: PlannerRecord) -> int:
+        settings = settings_text(planner.settings)
+        row = self.conn.execute("SELECT id FROM plannerConfigs WHERE (name=? AND settings=?)",
+                                (planner.name, settings)).fetchone()
+        if row is not None:
+            return row[0]
+        return self.conn.execute("INSERT INTO plannerConfigs VALUES (?,?,?)",
+                                 (None, planner.name, settings)).lastrowid
+
+    # -- reading -----------------------------------------------------------------------------
+    def find_experiment(self, name: str, config_hash: str) -> int | None:
+        """Id of the latest experiment called ``name`` whose ``config_hash`` property is ``config_hash``."""
+        if "config_hash" not in self._columns("experiments"):
+            return None
+        row = self.conn.execute("SELECT MAX(id) FROM experiments WHERE name = ? AND config_hash = ?",
+                                (name, config_hash)).fetchone()
+        return row[0]
+
+    def finished_runs(self, experiment_id: int) -> set[tuple[str, int]]:
+        """``{(planner name, run index)}`` of the runs the database holds for an experiment."""
+        if "run_index" not in self._columns("runs"):
+            return set()
+        rows = self.conn.execute(
+            "SELECT plannerConfigs.name, runs.run_index FROM runs JOIN plannerConfigs "
+            "ON plannerConfigs.id = runs.plannerid WHERE runs.experimentid = ?", (experiment_id,))
+        return {(name, index) for name, index in rows}
+
+    def planner_ids(self, experiment_id: int) -> dict[str, int]:
+        """``{planner name: plannerConfigs id}`` of the planners with runs in an experiment."""
+        rows = self.conn.execute(
+            "SELECT DISTINCT plannerConfigs.name, plannerConfigs.id FROM runs JOIN plannerConfigs "
+            "ON plannerConfigs.id = runs.plannerid WHERE runs.experimentid = ? ORDER BY plannerConfigs.id",
+            (experiment_id,))
+        return dict(rows.fetchall())
+
+    def experiment(self, experiment_id: int) -> dict:
+        """The experiment row as a dict, plus ``properties``: ``[(name TYPE, value)]`` of its extra columns."""
+        columns = self._columns("experiments")
+        row = self.conn.execute("SELECT * FROM experiments WHERE id = ?", (experiment_id,)).fetchone()
+        if row is None:
+            raise KeyError(f"no experiment {experiment_id} in {self.path}")
+        record = dict(zip(columns, row))
+        record["properties"] = [(f"{col} {kind}", record[col]) for col, kind in columns.items()
+                                if col not in EXPERIMENT_COLUMNS and col != "id" and record[col] is not None]
+        return record
+
+    def experiments(self) -> list[dict]:
+        """``[{"id", "name"}]`` of every experiment, in id order."""
+        rows = self.conn.execute("SELECT id, name FROM experiments ORDER BY id")
+        return [{"id": i, "name": n} for i, n in rows]
+
+    def enum(self, name: str) -> list[str]:
+        """Descriptions of enum ``name`` by value."""
+        rows = self.conn.execute("SELECT description FROM enums WHERE name = ? ORDER BY value", (name,))
+        return [d for (d,) in rows]
+
+    def planner_runs(self, experiment_id: int, planner_id: int) -> tuple[list[str], list[tuple]]:
+        """Properties and rows of one planner's runs in an experiment, in run-index order.
+
+        Returns the ``"name TYPE"`` properties that have a value in at least one of the rows
+        (the properties OMPL would list) and the rows, one value per property (None = NULL).
+        """
+        columns = {c: t for c, t in self._columns("runs").items() if c not in ("id", "experimentid", "plannerid")}
+        order = "run_index, id" if "run_index" in columns else "id"
+        cursor = self.conn.execute(
+            f"SELECT {','.join(columns) or 'id'} FROM runs WHERE experimentid = ? AND plannerid = ? ORDER BY {order}",
+            (experiment_id, planner_id))
+        rows = cursor.fetchall() if columns else []
+        keep = [i for i, _ in enumerate(columns) if any(row[i] is not None for row in rows)]
+        names = list(columns.items())
+        props = sorted((property_of(*names[i]), i) for i in keep)
+        return [p for p, _ in props], [tuple(row[i] for _, i in props) for row in rows]
+
+    def settings(self, planner_id: int) -> str:
+        return self.conn.execute("SELECT settings FROM plannerConfigs WHERE id = ?", (planner_id,)).fetchone()[0]
+
+    def runs(self) -> tuple[list[str], list[tuple]]:
+        """All runs with their experiment and planner: column names (``experiment``, ``planner`` first) and rows."""
+        columns = [c for c in self._columns("runs") if c not in ("id", "experimentid", "plannerid")]
+        cursor = self.conn.execute(
+            "SELECT experiments.id, experiments.name, plannerConfigs.name"
+            + "".join(f", runs.{c}" for c in columns)
+            + " FROM runs JOIN experiments ON experiments.id = runs.experimentid"
+              " JOIN plannerConfigs ON plannerConfigs.id = runs.plannerid ORDER BY runs.experimentid, runs.id")
+        return ["experiment_id", "experiment", "planner"] + columns, cursor.fetchall()
+
+
+class _Transaction:
+    """``BEGIN IMMEDIATE`` ... ``COMMIT``, or ``ROLLBACK`` on any exception (KeyboardInterrupt included)."""
+
+    def __init__(self, conn: sqlite3.Connection):
+        self.conn = conn
+
+    def __enter__(self):
+        self.conn.execute("BEGIN IMMEDIATE")
+        return self.conn
+
+    def __exit__(self, kind, value, tb):
+        self.conn.execute("COMMIT" if kind is None else "ROLLBACK")
+        return False

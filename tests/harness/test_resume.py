@@ -1,0 +1,111 @@
+"""Interruption: a killed or interrupted kns-ompl bench leaves a consistent database; --resume completes it."""
+
+from __future__ import annotations
+
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from harness_helpers import bench, run_rows, table, write
+
+KNS_OMPL = Path(sys.executable).with_name("kns-ompl")
+
+LONG = """\
+runs = {runs}
+time_limit = 0.2
+seed = 5
+scenarios = ["SE01"]
+planners = ["grid-apf", "rrtconnect"]
+postprocessors = ["kns"]
+"""
+
+
+def _start(config, out, *extra):
+    return subprocess.Popen([str(KNS_OMPL), "bench", str(config), "--out", str(out), *extra], cwd=out.parent,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+
+
+def _wait_for_runs(db: Path, at_least: int, proc, timeout: float = 60.0) -> int:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        assert proc.poll() is None, "the benchmark finished before it could be interrupted"
+        if db.exists():
+            try:
+                with sqlite3.connect(f"file:{db}?mode=ro", uri=True, timeout=5) as conn:
+                    n = conn.execute("SELECT count(*) FROM runs").fetchone()[0]
+            except sqlite3.OperationalError:  # tables not created yet
+                n = 0
+            if n >= at_least:
+                return n
+        time.sleep(0.02)
+    raise AssertionError("no runs committed in time")
+
+
+def _consistent(db: Path) -> int:
+    assert table(db, "PRAGMA integrity_check") == [("ok",)]
+    rows = run_rows(db)  # asserts no duplicate (experiment, planner, run)
+    for key, row in rows.items():  # every committed row is whole
+        assert {"time", "status", "seed", "none_length", "kns_length", "kns_valid"} <= set(row), key
+    return len(rows)
+
+
+@pytest.mark.slow
+def test_killed_run_leaves_a_consistent_database_and_resume_completes_it(tmp_path):
+    runs = 30
+    config = write(tmp_path / "long.toml", LONG.format(runs=runs))
+    out = tmp_path / "out"
+    proc = _start(config, out)
+    try:
+        _wait_for_runs(out / "benchmark.db", 6, proc)
+    finally:
+        proc.kill()  # SIGKILL: no chance to clean up
+        proc.communicate(timeout=30)
+    done = _consistent(out / "benchmark.db")
+    assert 6 <= done < 2 * runs
+    assert not list(out.glob("*.log"))  # the experiment is not complete
+
+    code, stdout, err = bench("bench", config, "--out", out, "--resume")
+    assert code == 0, err
+    assert "resumed" in stdout and f"{done} already done" in stdout
+    assert _consistent(out / "benchmark.db") == 2 * runs
+    assert table(out / "benchmark.db", "SELECT count(*) FROM experiments") == [(1,)]
+    assert [p.name for p in out.glob("*.log")] == ["SE01-1.log"]
+
+    # the resumed experiment holds the rows an uninterrupted run gives
+    assert bench("bench", config, "--out", tmp_path / "fresh")[0] == 0
+    assert run_rows(out / "benchmark.db", timings=False) == run_rows(tmp_path / "fresh" / "benchmark.db",
+                                                                      timings=False)
+    # resuming a finished experiment runs nothing
+    code, stdout, _ = bench("bench", config, "--out", out, "--resume")
+    assert code == 0 and stdout.splitlines()[-1].startswith("0 runs")
+
+
+@pytest.mark.slow
+def test_ctrl_c_stops_the_workers_and_keeps_the_finished_runs(tmp_path):
+    config = write(tmp_path / "long.toml", LONG.format(runs=200))
+    out = tmp_path / "out"
+    proc = _start(config, out, "--jobs", "2")
+    try:
+        _wait_for_runs(out / "benchmark.db", 4, proc)
+        os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C in a terminal does
+        _, err = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 130
+    assert err.count("\n") == 1 and "--resume" in err
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline:  # the workers are gone too
+        try:
+            os.killpg(proc.pid, 0)
+        except ProcessLookupError:
+            break
+        time.sleep(0.1)
+    else:
+        raise AssertionError("worker processes survived Ctrl-C")
+    assert 4 <= _consistent(out / "benchmark.db") < 400

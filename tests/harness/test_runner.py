@@ -1,0 +1,89 @@
+"""Tasks, seeds and the local executor: same results in any process and order; a dying worker is a Crash."""
+
+from __future__ import annotations
+
+import os
+
+import pytest
+from harness_helpers import SMALL, write
+
+from kns_ompl.harness import LocalExecutor, derive_seed, load_config, plan_experiments, run_task
+from kns_ompl.harness.runner import prepare_process
+
+
+@pytest.fixture(scope="module")
+def tasks(tmp_path_factory):
+    config = load_config(write(tmp_path_factory.mktemp("cfg") / "small.toml", SMALL))
+    return plan_experiments(config)[0].tasks
+
+
+def _without_timings(result):
+    return {k: v for k, v in result["properties"].items() if not k.endswith(" time REAL") and
+            k not in ("time REAL", "memory REAL")}
+
+
+def test_seeds_depend_only_on_what_they_name():
+    assert derive_seed(1, "SE01", "RRTConnect", 0) == derive_seed(1, "SE01", "RRTConnect", 0)
+    seeds = {derive_seed(s, e, p, r) for s in (1, 2) for e in ("SE01", "SE02") for p in ("A", "B") for r in range(5)}
+    assert len(seeds) == 40 and all(1 <= s < 2**31 for s in seeds)
+
+
+def test_a_task_gives_the_same_values_whatever_ran_before(tasks):
+    prepare_process(None, quiet=False)
+    first = [run_task(t) for t in tasks]
+    again = [run_task(t) for t in reversed(tasks)][::-1]
+    assert [_without_timings(a) for a in first] == [_without_timings(b) for b in again]
+    assert all(r["warnings"] == [] and r["seconds"] > 0 for r in first)
+    props = first[0]["properties"]
+    assert props["run index INTEGER"] == 0 and props["seed INTEGER"] == tasks[0].seed
+    assert all(isinstance(v, (int, float)) or v is None for v in props.values())
+
+
+def _die_on_run_1(task):
+    if task.run == 1 and task.planner.label == "RRTConnect":
+        os._exit(3)  # a crash inside OMPL, as the pool sees it
+    return run_task(task)
+
+
+def test_a_worker_that_dies_twice_gives_a_crashed_run_and_the_rest_goes_on(tasks):
+    with LocalExecutor(jobs=2, run=_die_on_run_1) as executor:
+        results = {task.key: result for task, result in executor.results(tasks)}
+    assert set(results) == {t.key for t in tasks}
+    crashed = results[("SE01", "RRTConnect", 1)]
+    assert crashed["properties"]["status ENUM"] == 7 and crashed["warnings"]  # OMPL's Crash
+    assert all(r["properties"]["status ENUM"] == 6 for k, r in results.items() if k != ("SE01", "RRTConnect", 1))
+
+
+def test_the_memory_limit_stops_planning(tasks):
+    import dataclasses
+    import time
+
+    from kns_ompl.harness.config import PlannerSpec
+
+    task = dataclasses.replace(tasks[0], planner=PlannerSpec("prm", {}, "PRM"), time_limit=5.0, memory_limit=0.05)
+    t0 = time.perf_counter()
+    props = run_task(task)["properties"]
+    assert time.perf_counter() - t0 < 4.0
+    assert props["memory limit reached BOOLEAN"] == 1 and props["time REAL"] < 4.0
+    relaxed = run_task(dataclasses.replace(task, time_limit=0.2, memory_limit=4096.0))["properties"]
+    assert relaxed["memory limit reached BOOLEAN"] == 0 and relaxed["time REAL"] >= 0.2
+
+
+def test_the_progress_bar_only_on_a_terminal_outside_ci(monkeypatch):
+    import io
+
+    from kns_ompl.harness.progress import Progress, progress_wanted
+
+    class Tty(io.StringIO):
+        def isatty(self):
+            return True
+
+    monkeypatch.delenv("CI", raising=False)
+    assert progress_wanted(Tty()) and not progress_wanted(io.StringIO())
+    monkeypatch.setenv("CI", "true")
+    assert not progress_wanted(Tty())
+    stream = Tty()
+    with Progress({"A": 2, "B": 1}, {"A": 1}, enabled=True, stream=stream) as bar:
+        bar.update("B")
+    text = stream.getvalue()
+    assert "A 1/2, B 1/1" in text and "2/3" in text
