@@ -7,7 +7,19 @@ depth). One :class:`World` serves OMPL (through
 :class:`kns_ompl.ompl_adapter.FclStateValidityChecker`), the post-processors
 and the metrics.
 
-A World is not thread-safe: it moves one robot object between queries.
+Validity queries go through a plain-Python broad phase first
+(:class:`_AabbGrid`): a state whose robot AABB overlaps no obstacle AABB is
+free without calling FCL (FCL's own broad phase would discard every pair
+too); every other state is decided by FCL's narrow phase against the
+obstacles whose AABBs it overlaps.  Clearances always come from FCL: the
+least pairwise FCL distance over the obstacles that can be nearest (all of
+them for one state, FCL's tree beyond ``PAIRWISE_MAX_OBSTACLES``; for many
+states those that numpy bounds cannot rule out), and FCL's signed distance
+when the robot touches an obstacle.
+
+A World is not thread-safe: it moves one robot object between queries.  Its
+geometry is fixed at construction (use :meth:`World.inflated` or a new
+World for other obstacles, radius or bounds).
 """
 
 from __future__ import annotations
@@ -22,6 +34,15 @@ from .scenario import Scenario
 __all__ = ["World", "default_resolution", "max_undetected_penetration"]
 
 PRISM_HEIGHT = 100.0  # [m] extrusion height of the planar obstacles; far above any planar penetration
+#: Padding of the broad-phase boxes, relative to 1 + |coordinate| [-]: far wider than the rounding of
+#: FCL's own AABBs, so the broad phase never drops a pair FCL's broad phase would test.
+AABB_PAD = 1e-9
+#: Most cells [-] of the broad-phase grid.
+MAX_GRID_CELLS = 65536
+#: Most obstacles [-] for which a single-state clearance queries every obstacle pairwise (more: FCL's tree).
+PAIRWISE_MAX_OBSTACLES = 32
+#: States [-] per block of the vectorised many-state queries (bounds temporaries are (block, K)).
+BLOCK = 4096
 
 
 def default_resolution(robot_radius: float, discs, boxes) -> float:
@@ -79,8 +100,17 @@ class World:
             self._manager.registerObjects(self._objects)
         self._manager.setup()
         self._robot = fcl.CollisionObject(fcl.Sphere(self.robot_radius), fcl.Transform())
+        self._xyz = np.zeros(3)  # reused robot translation [m]
+        self._distance_request = fcl.DistanceRequest()
+        # python-fcl copies a pair's result into ``result`` only when it beats ``result.min_distance``;
+        # a result at -inf is never written, so a narrow-phase query costs just FCL's own computation.
+        self._unwritten = fcl.DistanceResult()
+        self._unwritten.min_distance = -math.inf
         self._signed_request = fcl.DistanceRequest(enable_signed_distance=True)
         self._nearest_request = fcl.DistanceRequest(enable_nearest_points=True)
+        self._box = None if self.bounds is None else tuple(map(float, self.bounds.ravel()))  # x0, y0, x1, y1
+        self._aabbs = self._obstacle_aabbs()
+        self._grid = _AabbGrid(self._aabbs, self._objects) if self._objects else None
 
     @classmethod
     def from_scenario(cls, scenario: Scenario, margin: float = 0.0) -> "World":
@@ -100,22 +130,38 @@ class World:
 
     # --- single states -------------------------------------------------------------
     def in_bounds(self, q) -> bool:
-        if self.bounds is None:
+        if self._box is None:
             return True
-        return bool(self.bounds[0, 0] <= q[0] <= self.bounds[1, 0] and self.bounds[0, 1] <= q[1] <= self.bounds[1, 1])
+        x0, y0, x1, y1 = self._box
+        return bool(x0 <= q[0] <= x1 and y0 <= q[1] <= y1)
 
     def in_collision(self, q) -> bool:
-        """True when the robot centred at ``q`` (2,) [m] touches or overlaps an obstacle."""
-        if not self._objects:
+        """True when the robot centred at ``q`` (2,) [m] touches or overlaps an obstacle.
+
+        FCL's narrow phase decides: its (unsigned) distance to each obstacle
+        whose AABB the robot's AABB overlaps (found by :class:`_AabbGrid`) is
+        <= 0 (FCL returns -1 for touching or overlapping shapes).  This agrees
+        with ``fcl.collide`` and skips python-fcl's costly conversion of
+        contacts into Python objects.
+        """
+        if self._grid is None:
+            return False
+        near = self._grid.candidates(q[0], q[1])
+        if not near:
             return False
         self._place(q)
-        data = fcl.CollisionData()
-        self._manager.collide(self._robot, data, fcl.defaultCollisionCallback)
-        return bool(data.result.is_collision)
+        robot, request, result = self._robot, self._distance_request, self._unwritten
+        for obj in near:
+            if fcl.distance(robot, obj, request, result) <= 0.0:
+                return True
+        return False
 
     def is_valid(self, q) -> bool:
         """True when ``q`` is inside the bounds and collision-free."""
-        return self.in_bounds(q) and not self.in_collision(q)
+        box = self._box  # in_bounds, inlined: OMPL calls this for every state it checks
+        if box is not None and not (box[0] <= q[0] <= box[2] and box[1] <= q[1] <= box[3]):
+            return False
+        return not self.in_collision(q)
 
     def clearance(self, q) -> float:
         """Signed distance [m] from the robot at ``q`` to the nearest obstacle (``inf`` if none).
@@ -124,12 +170,34 @@ class World:
         """
         if not self._objects:
             return math.inf
+        if len(self._objects) > PAIRWISE_MAX_OBSTACLES:
+            return self._tree_clearance(q)
+        return self._clearance_among(q, self._objects)
+
+    def _clearance_among(self, q, objects) -> float:
+        """:meth:`clearance` given ``objects``, a subset of the obstacles that holds the nearest one."""
+        self._place(q)
+        robot, request, result = self._robot, self._distance_request, self._unwritten
+        best = math.inf
+        for obj in objects:
+            d = fcl.distance(robot, obj, request, result)
+            if d < best:
+                best = d
+        if best > 0:  # exact (analytic sphere-cylinder / sphere-box), the value FCL's tree returns
+            return float(best)
+        return self._signed_clearance()
+
+    def _tree_clearance(self, q) -> float:
         self._place(q)
         data = fcl.DistanceData()
         self._manager.distance(self._robot, data, fcl.defaultDistanceCallback)
         if data.result.min_distance > 0:  # exact (analytic sphere-cylinder / sphere-box)
             return float(data.result.min_distance)
-        data = fcl.DistanceData(request=self._signed_request)  # penetration depth via GJK/EPA
+        return self._signed_clearance()
+
+    def _signed_clearance(self) -> float:
+        """Penetration depth (<= 0) [m] of the robot where it was last placed, via GJK/EPA."""
+        data = fcl.DistanceData(request=self._signed_request)
         self._manager.distance(self._robot, data, fcl.defaultDistanceCallback)
         return min(float(data.result.min_distance), 0.0)
 
@@ -155,9 +223,65 @@ class World:
 
     # --- many states ---------------------------------------------------------------
     def clearances(self, points) -> np.ndarray:
-        """:meth:`clearance` for each row of ``points`` (M, 2) [m]; shape (M,)."""
+        """:meth:`clearance` for each row of ``points`` (M, 2) [m]; shape (M,).
+
+        The same values, faster: numpy bounds on every obstacle's distance
+        leave FCL only the obstacles that can be the nearest one.
+        """
         pts = np.asarray(points, dtype=float).reshape(-1, 2)
-        return np.array([self.clearance(p) for p in pts], dtype=float)
+        if not self._objects:
+            return np.full(len(pts), math.inf)
+        out = []
+        objects, robot, xyz = self._objects, self._robot, self._xyz
+        request, result = self._distance_request, self._unwritten
+        for start in range(0, len(pts), BLOCK):
+            block = pts[start:start + BLOCK]
+            rows, cols = np.nonzero(self._maybe_nearest(block))  # row-major: grouped by state
+            bounds = np.searchsorted(rows, np.arange(len(block) + 1)).tolist()
+            near = [objects[k] for k in cols.tolist()]
+            for (x, y), a, b in zip(block.tolist(), bounds[:-1], bounds[1:]):
+                xyz[0] = x  # inlined _clearance_among: this loop is the hot path of measuring a path
+                xyz[1] = y
+                robot.setTranslation(xyz)
+                best = math.inf
+                for obj in near[a:b]:
+                    d = fcl.distance(robot, obj, request, result)
+                    if d < best:
+                        best = d
+                out.append(best if best > 0 else self._signed_clearance())
+        return np.array(out, dtype=float)
+
+    def states_valid(self, points) -> np.ndarray:
+        """:meth:`is_valid` for each row of ``points`` (M, 2) [m]; (M,) bool.
+
+        The same answers, faster: the broad phase runs in numpy on all states
+        at once, FCL only on the states whose AABB overlaps an obstacle's.
+        """
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        if self._box is None:
+            ok = np.ones(len(pts), dtype=bool)
+        else:
+            x0, y0, x1, y1 = self._box
+            ok = (x0 <= pts[:, 0]) & (pts[:, 0] <= x1) & (y0 <= pts[:, 1]) & (pts[:, 1] <= y1)
+        if not self._objects:
+            return ok
+        box = self._aabbs
+        robot, request, result = self._robot, self._distance_request, self._unwritten
+        for start in range(0, len(pts), BLOCK):
+            x = pts[start:start + BLOCK, :1]
+            y = pts[start:start + BLOCK, 1:]
+            inside = (box[:, 0] <= x) & (x <= box[:, 2]) & (box[:, 1] <= y) & (y <= box[:, 3])
+            rows, cols = np.nonzero(inside & ok[start:start + BLOCK, None])
+            last = -1
+            for i, k in zip((rows + start).tolist(), cols.tolist()):
+                if not ok[i]:  # already in collision with an earlier obstacle
+                    continue
+                if i != last:
+                    self._place(pts[i])
+                    last = i
+                if fcl.distance(robot, self._objects[k], request, result) <= 0.0:
+                    ok[i] = False
+        return ok
 
     def sample_segment(self, q0, q1, resolution: float | None = None) -> np.ndarray:
         """States along the segment q0 -> q1 at spacing <= ``resolution``, both ends included; (n, 2)."""
@@ -173,15 +297,65 @@ class World:
         return all(self.is_valid(q) for q in self.sample_segment(q0, q1, resolution))
 
     def path_valid(self, path, resolution: float | None = None) -> bool:
-        """True when every segment of ``path`` (N, 2) passes :meth:`motion_valid`."""
+        """True when every segment of ``path`` (N, 2) passes :meth:`motion_valid`.
+
+        Checks the same states (:meth:`sample_path`), all at once (:meth:`states_valid`).
+        """
         path = np.asarray(path, dtype=float).reshape(-1, 2)
         if len(path) == 1:
             return self.is_valid(path[0])
-        return all(self.motion_valid(a, b, resolution) for a, b in zip(path[:-1], path[1:]))
+        return bool(self.states_valid(self.sample_path(path, resolution)).all())
+
+    def sample_path(self, path, resolution: float | None = None) -> np.ndarray:
+        """:meth:`sample_segment` of every segment of ``path`` (N, 2), concatenated (bit for bit); (M, 2).
+
+        Shared end points appear twice, as in a segment-by-segment check; empty for N < 2.
+        """
+        path = np.asarray(path, dtype=float).reshape(-1, 2)
+        if len(path) < 2:
+            return np.zeros((0, 2))
+        step = resolution or self.resolution
+        q0, delta = path[:-1], path[1:] - path[:-1]
+        n = np.maximum(1, np.ceil(np.hypot(delta[:, 0], delta[:, 1]) / step)).astype(np.intp)
+        seg = np.repeat(np.arange(len(n)), n + 1)
+        first = np.cumsum(n + 1) - (n + 1)
+        i = np.arange(len(seg)) - first[seg]
+        t = i * (1.0 / n[seg]) + 0.0  # np.linspace(0, 1, n + 1): i * (1 / n) + 0, last exactly 1
+        t[first + n] = 1.0
+        return q0[seg] + t[:, None] * delta[seg]
 
     # --- internals -----------------------------------------------------------------
     def _place(self, q) -> None:
-        self._robot.setTranslation(np.array([q[0], q[1], 0.0]))
+        xyz = self._xyz
+        xyz[0] = q[0]
+        xyz[1] = q[1]
+        self._robot.setTranslation(xyz)  # copies the values
+
+    def _maybe_nearest(self, pts: np.ndarray) -> np.ndarray:
+        """(M, K) bool: obstacle k may be the nearest to the robot at state m [m].
+
+        Its lower bound (distance to its AABB) is at most the least upper bound
+        (distance to any obstacle's centre, a point inside it), with padding.
+        """
+        box = self._aabbs + self.robot_radius * np.array([1.0, 1.0, -1.0, -1.0])  # back to the obstacle AABB
+        x, y = pts[:, :1], pts[:, 1:]
+        dx = np.maximum(np.maximum(box[:, 0] - x, 0.0), x - box[:, 2])
+        dy = np.maximum(np.maximum(box[:, 1] - y, 0.0), y - box[:, 3])
+        lower = np.hypot(dx, dy)
+        upper = np.hypot(x - 0.5 * (box[:, 0] + box[:, 2]), y - 0.5 * (box[:, 1] + box[:, 3]))
+        pad = AABB_PAD * (1.0 + np.abs(pts).max(initial=0.0) + np.abs(box).max())
+        return lower <= upper.min(axis=1, keepdims=True) + pad
+
+    def _obstacle_aabbs(self) -> np.ndarray:
+        """Per obstacle (in ``_objects`` order): its AABB grown by the robot radius and padded, (K, 4) [m].
+
+        The robot's AABB overlaps an obstacle's AABB exactly when its centre lies in this box.
+        """
+        d = self.discs
+        discs = np.column_stack([d[:, :2] - d[:, 2:], d[:, :2] + d[:, 2:]])
+        aabbs = np.vstack([discs.reshape(-1, 4), self.boxes])
+        pad = AABB_PAD * (1.0 + np.abs(aabbs))
+        return aabbs + (self.robot_radius + pad) * np.array([-1.0, -1.0, 1.0, 1.0])
 
     @staticmethod
     def _disc_object(disc) -> fcl.CollisionObject:
@@ -193,3 +367,49 @@ class World:
         x0, y0, x1, y1 = box
         shape = fcl.Box(x1 - x0, y1 - y0, PRISM_HEIGHT)
         return fcl.CollisionObject(shape, fcl.Transform(np.array([(x0 + x1) / 2, (y0 + y1) / 2, 0.0])))
+
+
+class _AabbGrid:
+    """Plain-Python broad phase: the obstacles whose (grown, padded) AABB contains a point.
+
+    Parameters
+    ----------
+    aabbs : (K, 4) ndarray [m]
+        Rows ``(xmin, ymin, xmax, ymax)``, see :meth:`World._obstacle_aabbs`.
+    objects : list of K ``fcl.CollisionObject``
+
+    Every box is listed in the cells of a uniform grid that it overlaps (cell
+    side: the smallest box side, coarsened to at most ``MAX_GRID_CELLS``
+    cells; only cells with boxes are stored), so a query reads one cell and
+    tests its few boxes.
+    """
+
+    def __init__(self, aabbs: np.ndarray, objects):
+        lo, hi = aabbs[:, :2].min(axis=0), aabbs[:, 2:].max(axis=0)
+        extent = hi - lo
+        side = max(float(np.min(aabbs[:, 2:] - aabbs[:, :2])),
+                   math.sqrt(float(extent[0] * extent[1]) / MAX_GRID_CELLS), 1e-9)
+        nx, ny = (int(float(e) // side) + 1 for e in extent)  # the upper edge falls in the last cell
+        cells: dict = {}
+        for (x0, y0, x1, y1), obj in zip(aabbs.tolist(), objects):
+            i0, j0 = self._cell(x0 - lo[0], side, nx), self._cell(y0 - lo[1], side, ny)
+            i1, j1 = self._cell(x1 - lo[0], side, nx), self._cell(y1 - lo[1], side, ny)
+            for i in range(i0, i1 + 1):
+                for j in range(j0, j1 + 1):
+                    cells.setdefault(i * ny + j, []).append((x0, y0, x1, y1, obj))
+        self._frame = (float(lo[0]), float(lo[1]), 1.0 / side, nx, ny)
+        self._cells = {k: tuple(c) for k, c in cells.items()}
+
+    @staticmethod
+    def _cell(offset: float, side: float, n: int) -> int:
+        return min(max(int(math.floor(offset / side)), 0), n - 1)
+
+    def candidates(self, x: float, y: float) -> list:
+        """FCL objects whose box contains ``(x, y)`` [m]; empty if none (or a NaN coordinate)."""
+        x0, y0, inv, nx, ny = self._frame
+        i = (x - x0) * inv
+        j = (y - y0) * inv
+        if not (0.0 <= i < nx and 0.0 <= j < ny):
+            return []
+        return [obj for bx0, by0, bx1, by1, obj in self._cells.get(int(i) * ny + int(j), ())
+                if bx0 <= x <= bx1 and by0 <= y <= by1]

@@ -68,8 +68,17 @@ class FclStateValidityChecker(ob.StateValidityChecker):
         super().__init__(si)
         self.world = world
 
+    @property
+    def world(self) -> World:
+        return self._world
+
+    @world.setter
+    def world(self, world: World) -> None:
+        self._world = world
+        self._is_valid = world.is_valid  # bound once: isValid is the hottest call of a planning run
+
     def isValid(self, state) -> bool:  # noqa: N802 - OMPL's name
-        return self.world.is_valid((state[0], state[1]))
+        return self._is_valid((state[0], state[1]))
 
     def clearance(self, state) -> float:
         return self.world.clearance((state[0], state[1]))

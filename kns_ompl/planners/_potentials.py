@@ -150,14 +150,26 @@ def best_neighbours(pmap) -> np.ndarray:
     """Index into :data:`MOTIONS` of each cell's least-potential neighbour, (nx, ny) int; -1 if none.
 
     Off-grid and infinite-potential neighbours never win; ties go to the
-    earlier motion (``argmin`` returns the first minimum).
+    earlier motion (a running minimum over the motions that only a strictly
+    smaller potential replaces; ``pmap`` must be NaN-free). One pass per
+    motion over the grid, no (8, nx, ny) stack.
     """
     nx, ny = pmap.shape
     padded = np.full((nx + 2, ny + 2), np.inf)
     padded[1:-1, 1:-1] = pmap
-    stack = np.stack([padded[1 + dx: 1 + dx + nx, 1 + dy: 1 + dy + ny] for dx, dy in MOTIONS])
-    best = np.argmin(stack, axis=0)
-    best[~np.isfinite(np.min(stack, axis=0))] = -1
+
+    def shifted(k):
+        dx, dy = MOTIONS[k]
+        return padded[1 + dx: 1 + dx + nx, 1 + dy: 1 + dy + ny]
+
+    low = shifted(0).copy()
+    best = np.zeros((nx, ny), dtype=np.intp)
+    better = np.empty((nx, ny), dtype=bool)
+    for k in range(1, len(MOTIONS)):
+        np.less(shifted(k), low, out=better)
+        np.copyto(low, shifted(k), where=better)
+        np.putmask(best, better, k)
+    best[low == np.inf] = -1
     return best
 
 

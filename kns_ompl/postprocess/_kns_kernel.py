@@ -7,10 +7,13 @@ are always kept.
 
 Turning angle (paper eq. 7-10), for interior waypoint ``P_i``::
 
-    u = P_{i-1} - P_i,   v = P_i - P_{i+1}
+    u = P_a - P_i,   v = P_i - P_b
     theta_i = arccos(clip(u.v / sqrt(|u|^2 |v|^2), -1, 1))     [deg]
 
-so a straight continuation gives 0 deg and a U-turn 180 deg.  (The
+where ``P_a`` / ``P_b`` are the nearest waypoints before / after ``P_i``
+that differ from it (``a = i-1`` and ``b = i+1`` unless waypoints repeat),
+so a straight continuation gives 0 deg and a U-turn 180 deg, and a corner
+keeps its angle when its vertex is repeated.  (The
 denominator is evaluated as one square root of the product, which makes
 straight and reversed diagonal grid steps exactly 0 and 180 deg.  A 45 deg
 grid turn still evaluates to 45.00000000000001 deg and 90/135 deg turns to
@@ -35,20 +38,26 @@ Implementations
     waypoint without arccos/sqrt/division by comparing ``c|c|`` with
     ``cos(t)|cos(t)|`` (see the comment block above ``_kns_classify_2d``);
     waypoints whose cosine lies within ``_COS_BAND`` of ``cos(t)`` (and
-    degenerate/extreme ones) get their cosine recomputed bit-identically to
-    the reference and are decided by the reference ``arccos`` expression,
-    so the mask is *exactly* the reference mask.
+    those next to a repeated waypoint, and extreme ones) get their cosine
+    recomputed bit-identically to the reference and are decided by the
+    reference ``arccos`` expression, so the mask is *exactly* the reference
+    mask.
 :func:`kns_mask` dispatches to the compiled loop when numba is available
 and not disabled (``KNS_OMPL_DISABLE_JIT=1``), else to the numpy reference.
 
 Degenerate and extreme inputs
 -----------------------------
 * ``N <= 2``: nothing interior, every waypoint is kept.
-* Degenerate triple: repeated consecutive waypoints, i.e. ``|u|^2 |v|^2``
-  is 0 in floating point (which also covers ``|u| |v|`` below ~1e-162, whose
-  square underflows): the angle is defined as 0 deg (no turn).  Under
-  ``"pseudocode"`` such a waypoint is therefore always kept, under
-  ``"text"`` always dropped.
+* Repeated waypoints (zero-length steps) are skipped: every copy of a
+  repeated waypoint gets the angle between its nearest distinct neighbours.
+  Only a waypoint with no distinct neighbour on one side (a repeat of the
+  first or last waypoint, or an all-equal path) gets 0 deg (no turn): kept
+  under ``"pseudocode"``, dropped under ``"text"``.
+* Steps so short that ``|u|^2 |v|^2`` underflows below the smallest normal
+  float (``|u| |v|`` below ~1e-154) are handled like overflow below: the
+  path is rescaled by a power of two and recomputed.  (Only if the rescaled
+  product is still exactly 0, for paths mixing ~1e-160 steps with ~1e150
+  coordinates, does such a waypoint get 0 deg.)
 * Non-finite coordinates raise ``ValueError`` naming the first offending
   waypoint index.
 * Steps so long that ``|u|^2 |v|^2`` overflows (``|u| |v|`` above ~1e154)
@@ -92,9 +101,13 @@ RULES = ("pseudocode", "text")
 #: The reference's own rounding moves its boundary by < ~2e-15, so 1e-12 is a
 #: wide safety margin while catching almost no elements of real paths.
 _COS_BAND = 1e-12
-#: Target binary exponent of max |coordinate| after overflow rescaling [-]:
+#: Target binary exponent of max |coordinate| after rescaling [-]:
 #: 2**240 keeps |u|^2 |v|^2 (< d^2 * 2**964) finite for any d < 2**29.
 _RESCALE_EXP = 240
+#: Smallest positive normal float64 [length^4]: on a first attempt a product
+#: |u|^2 |v|^2 below it (underflow, or subnormal with lost precision) makes
+#: the kernel rescale the path.
+_TINY = float(np.finfo(np.float64).tiny)
 
 
 # --------------------------------------------------------------------------
@@ -164,49 +177,73 @@ def _check_rule(rule: Any) -> bool:
 
 
 def _rescaled(p: np.ndarray) -> np.ndarray:
-    """Copy of ``p`` scaled by a power of two so max |coord| ~ 2**240."""
+    """Copy of ``p`` scaled by a power of two so max |coord| ~ 2**240.
+
+    ``np.ldexp`` is exact for any exponent (also from subnormal inputs).
+    """
     m = float(np.max(np.abs(p)))
     _, e = math.frexp(m)
-    return p * math.ldexp(1.0, _RESCALE_EXP - e)
+    return np.ldexp(p, _RESCALE_EXP - e)
 
 
 # --------------------------------------------------------------------------
 # Numpy reference
 # --------------------------------------------------------------------------
-def _cosines_numpy(p: np.ndarray):
+def _cosines_numpy(p: np.ndarray, strict: bool = True):
     """Cosines of the turning angles, reference arithmetic.
 
     Parameters
     ----------
     p : (N, d) float64 ndarray, N >= 3, finite.
+    strict : bool, default True
+        First attempt: report ``retry`` on overflow *and* underflow.  On the
+        second attempt (rescaled path) ``False``: a product ``|u|^2 |v|^2``
+        that is still 0 gives 0 deg.
 
     Returns
     -------
     c : (N-2,) float64 ndarray
-        ``u.v / sqrt(|u|^2 |v|^2)``, unclipped; 1.0 at degenerate triples.
-        (One square root of the product, so e.g. a straight diagonal grid
-        step gives exactly 1.0.)
-    degenerate : (N-2,) bool ndarray
-        ``|u|^2 |v|^2 == 0``.
-    overflow : bool
-        True if any intermediate overflowed (result unusable).
+        ``u.v / sqrt(|u|^2 |v|^2)``, unclipped, with ``u`` / ``v`` the steps
+        to the nearest distinct neighbours; 1.0 where ``zero_angle``.  (One
+        square root of the product, so e.g. a straight diagonal grid step
+        gives exactly 1.0.)
+    zero_angle : (N-2,) bool ndarray
+        No distinct neighbour on one side, or ``sqrt(|u|^2 |v|^2) == 0``.
+    retry : bool
+        ``strict`` and some waypoint with distinct neighbours on both sides
+        has a non-finite ``u.v`` or ``|u|^2 |v|^2``, or one below ``_TINY``
+        (result unusable: rescale and call again with ``strict=False``).
     """
-    with np.errstate(all="ignore"):  # overflow is detected and handled
+    with np.errstate(all="ignore"):  # overflow/underflow are detected and handled
         # Step vectors D_j = P_{j+1} - P_j, column by column (contiguous).
-        # u_i = -D_{i-1} and v_i = -D_i exactly, so u.v = D_{i-1}.D_i and
-        # |u|^2 = |D_{i-1}|^2 bit for bit (negation is exact).
+        # With a / b the last / first non-zero step before / after P_i,
+        # u_i = -D_a and v_i = -D_b exactly, so u.v = D_a.D_b and
+        # |u|^2 = |D_a|^2 bit for bit (negation is exact).
         cols = [np.diff(p[:, k]) for k in range(p.shape[1])]
-        dot = cols[0][:-1] * cols[0][1:]
         sq = cols[0] * cols[0]
+        nonzero = cols[0] != 0.0
         for dk in cols[1:]:  # explicit column order, mirrored by the loops
-            dot += dk[:-1] * dk[1:]
             sq += dk * dk
-        r = sq[:-1] * sq[1:]
-        overflow = not (np.isfinite(dot).all() and np.isfinite(r).all())
+            nonzero |= dk != 0.0
+        if nonzero.all():  # no repeated waypoint: a = i-1, b = i
+            a, b, both = slice(None, -1), slice(1, None), np.True_
+        else:  # forward / backward fill of the last / next non-zero step
+            m = nonzero.shape[0]
+            steps = np.arange(m)
+            last = np.maximum.accumulate(np.where(nonzero, steps, -1))[:-1]
+            first = np.minimum.accumulate(np.where(nonzero, steps, m)[::-1])[::-1][1:]
+            both = (last >= 0) & (first < m)
+            a, b = np.where(both, last, 0), np.where(both, first, 0)
+        dot = cols[0][a] * cols[0][b]
+        for dk in cols[1:]:
+            dot += dk[a] * dk[b]
+        r = sq[a] * sq[b]
+        bad = ~(np.isfinite(dot) & (r >= _TINY) & (r < math.inf))
+        retry = bool(strict and (bad & both).any())
         den = np.sqrt(r)
-        degenerate = den == 0.0
-        c = np.divide(dot, den, out=np.ones_like(dot), where=~degenerate)
-    return c, degenerate, overflow
+        zero_angle = (den == 0.0) | ~both
+        c = np.divide(dot, den, out=np.ones_like(dot), where=~zero_angle)
+    return c, zero_angle, retry
 
 
 def _theta_deg_from_cos(c: np.ndarray) -> np.ndarray:
@@ -218,11 +255,11 @@ def _turning_angles_checked(p: np.ndarray) -> np.ndarray:
     """Turning angles [deg] of a validated, finite ``(N, d)`` path."""
     if p.shape[0] < 3:
         return np.zeros(0, dtype=np.float64)
-    c, degenerate, overflow = _cosines_numpy(p)
-    if overflow:
-        c, degenerate, overflow = _cosines_numpy(_rescaled(p))
+    c, zero_angle, retry = _cosines_numpy(p)
+    if retry:
+        c, zero_angle, _ = _cosines_numpy(_rescaled(p), strict=False)
     theta = _theta_deg_from_cos(c)
-    theta[degenerate] = 0.0
+    theta[zero_angle] = 0.0
     return theta
 
 
@@ -238,10 +275,11 @@ def turning_angles(path: Any) -> np.ndarray:
     -------
     (max(N-2, 0),) float64 ndarray
         ``theta[i-1]`` is the angle [deg] at waypoint ``i`` between
-        ``u = P_{i-1} - P_i`` and ``v = P_i - P_{i+1}``: 0 for a straight
-        continuation, 90 for a right angle, 180 for a U-turn.  The cosine is
-        clipped to [-1, 1]; a degenerate triple (``|u|^2 |v|^2 == 0``, e.g.
-        a repeated waypoint) gives 0.  Never NaN.
+        ``u = P_a - P_i`` and ``v = P_i - P_b``, ``P_a`` / ``P_b`` the
+        nearest waypoints before / after it that differ from ``P_i``: 0 for
+        a straight continuation, 90 for a right angle, 180 for a U-turn.
+        The cosine is clipped to [-1, 1]; a waypoint with no distinct
+        neighbour on one side gives 0.  Never NaN.
 
     Raises
     ------
@@ -283,9 +321,13 @@ def _kns_mask_numpy(
 # in the cosine c), waypoint i is classified in one vectorisable pass:
 #   g > h_hi*r  ->  c > cos(t) + band  ->  theta < t   (definitely "le")
 #   g < h_lo*r  ->  c < cos(t) - band  ->  theta > t   (definitely "gt")
-#   otherwise (or r outside [_R_MIN, _R_MAX]: degenerate, tiny, huge,
-#   non-finite)  ->  "ambiguous": its cosine is recomputed with exactly the
-#   reference operations and decided by the reference arccos expression.
+#   otherwise (or r outside [_R_MIN, _R_MAX]: a repeated neighbour (r = 0),
+#   tiny, huge, non-finite)  ->  "ambiguous": its cosine is recomputed with
+#   exactly the reference operations, between its nearest distinct
+#   neighbours, and decided by the reference arccos expression.
+# The pass compares the immediate neighbours only (branch-free, so it
+# vectorises); that is the reference definition wherever neither adjacent
+# step is zero, and every waypoint next to a zero step has r = 0.
 # The rounding errors of g and r (a few ulp) are far below the band, so the
 # definite decisions agree with the reference by a wide margin.
 
@@ -359,30 +401,66 @@ def _kns_classify_nd(x, d, h_lo, h_hi, text, out):  # pragma: no cover - jitted
 
 
 @jit
-def _kns_exact_cos(x, d, idx, c_out):  # pragma: no cover - jitted
+def _same_waypoint(x, d, j):  # pragma: no cover - jitted
+    """True when the step from waypoint ``j`` to ``j + 1`` is zero."""
+    for k in range(d * j, d * j + d):
+        if x[k + d] - x[k] != 0.0:
+            return False
+    return True
+
+
+@jit
+def _kns_exact_cos(x, d, idx, c_out, strict):  # pragma: no cover - jitted
     """Reference cosines (bit-identical to ``_cosines_numpy``) at ``idx``.
 
-    Writes 1.0 for degenerate triples.  Returns False as soon as a
-    non-finite intermediate is met (NaN/inf input or overflow).
+    ``idx`` (increasing) are waypoint indices of a flattened (N, d) path.
+    Each waypoint is measured to its nearest distinct neighbours; all
+    copies of a repeated waypoint form one run, found once (O(N) in total).
+    Writes 1.0 where there is no distinct neighbour on one side (or, with
+    ``strict`` false, where ``|u|^2 |v|^2`` is 0).  Returns False as soon as
+    a non-finite coordinate next to an ``idx`` waypoint, a non-finite
+    intermediate (overflow) or, with ``strict``, a product below ``_TINY``
+    (underflow) is met.
     """
+    n = x.shape[0] // d
+    run_end = -1
+    c = 1.0
     for m in range(idx.shape[0]):
-        j = d * idx[m]
-        u = x[j - d] - x[j]
-        v = x[j] - x[j + d]
-        dot = u * v
-        nu2 = u * u
-        nv2 = v * v
-        for k in range(1, d):
-            u = x[j - d + k] - x[j + k]
-            v = x[j + k] - x[j + d + k]
-            dot += u * v
-            nu2 += u * u
-            nv2 += v * v
-        r = nu2 * nv2
-        if not (abs(dot) < math.inf and r < math.inf):
-            return False
-        den = math.sqrt(r)
-        c_out[m] = 1.0 if den == 0.0 else dot / den
+        i = idx[m]
+        for k in range(d * (i - 1), d * (i + 2)):
+            if not abs(x[k]) < math.inf:
+                return False
+        if i > run_end:  # a new run: its bounds and its cosine
+            lo = i
+            while lo > 0 and _same_waypoint(x, d, lo - 1):
+                lo -= 1
+            run_end = i
+            while run_end < n - 1 and _same_waypoint(x, d, run_end):
+                run_end += 1
+            c = 1.0
+            if lo > 0 and run_end < n - 1:
+                ja = d * (lo - 1)  # step D_a = P_lo - P_{lo-1}
+                jb = d * run_end  # step D_b = P_{run_end+1} - P_run_end
+                ua = x[ja + d] - x[ja]
+                vb = x[jb + d] - x[jb]
+                dot = ua * vb
+                nu2 = ua * ua
+                nv2 = vb * vb
+                for k in range(1, d):
+                    ua = x[ja + d + k] - x[ja + k]
+                    vb = x[jb + d + k] - x[jb + k]
+                    dot += ua * vb
+                    nu2 += ua * ua
+                    nv2 += vb * vb
+                r = nu2 * nv2
+                if not (abs(dot) < math.inf and r < math.inf):
+                    return False
+                if strict and r < _TINY:
+                    return False
+                den = math.sqrt(r)
+                if den != 0.0:
+                    c = dot / den
+        c_out[m] = c
     return True
 
 
@@ -405,7 +483,7 @@ def _kns_mask_jit(
     c_t = math.cos(math.radians(t))
     c_lo, c_hi = c_t - _COS_BAND, c_t + _COS_BAND
     h_lo, h_hi = c_lo * abs(c_lo), c_hi * abs(c_hi)
-    for _attempt in range(2):
+    for attempt in range(2):
         x = p.reshape(-1)
         out = np.empty(n, dtype=np.uint8)
         with _quiet_fallback():
@@ -419,7 +497,7 @@ def _kns_mask_jit(
         idx = np.flatnonzero(out == _AMBIGUOUS)
         c = np.empty(idx.shape[0], dtype=np.float64)
         with _quiet_fallback():
-            finite = _kns_exact_cos(x, d, idx, c)
+            finite = _kns_exact_cos(x, d, idx, c, attempt == 0)
         if finite:
             le = _theta_deg_from_cos(c) <= t
             out[idx] = ~le if text else le
@@ -427,7 +505,7 @@ def _kns_mask_jit(
         bad = _first_nonfinite_numpy(p)
         if bad >= 0:
             _raise_nonfinite(bad)
-        p = _rescaled(p)  # overflow: same rescaling as the reference
+        p = _rescaled(p)  # over/underflow: same rescaling as the reference
     return out.view(np.bool_)
 
 

@@ -47,9 +47,9 @@ def test_repeated_and_collinear_waypoints(rule):
     out = apply("kns", path, rule=rule)
     assert np.isfinite(out).all()
     np.testing.assert_array_equal(out[[0, -1]], path[[0, -1]])
-    # A repeated waypoint makes a zero-length vector, whose angle counts as 0 deg (the kernel's rule), so
-    # both copies of the corner (2, 0) read 0 deg: pseudocode keeps everything, text drops everything.
-    np.testing.assert_array_equal(out, path if rule == "pseudocode" else path[[0, -1]])
+    # Angles are measured to the nearest distinct neighbours (the kernel's rule): both copies of the
+    # corner (2, 0) read 90 deg; repeats of the start and end (no distinct neighbour on a side) read 0 deg.
+    np.testing.assert_array_equal(out, path[[0, 1, 2, 5, 6]] if rule == "pseudocode" else path[[0, 3, 4, 6]])
 
 
 def test_higher_dimensions():

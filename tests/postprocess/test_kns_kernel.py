@@ -70,12 +70,27 @@ def test_turning_angles_grid_exact_values():
     np.testing.assert_array_equal(vals, [0.0, 45.00000000000001, 90.0, 135.0, 180.0])
 
 
-def test_turning_angles_degenerate_is_zero_and_never_nan():
+def test_turning_angles_repeats_use_nearest_distinct_neighbours():
+    # waypoint 1 repeats the start (no distinct neighbour before it): 0 deg;
+    # the three copies of the corner (1, 0) all keep its 90 deg
     p = np.array([[0, 0], [0, 0], [1, 0], [1, 0], [1, 0], [1, 1]], float)
-    a = turning_angles(p)
-    np.testing.assert_array_equal(a, [0.0, 0.0, 0.0, 0.0])
+    np.testing.assert_array_equal(turning_angles(p), [0.0, 90.0, 90.0, 90.0])
+    # repeats of the end and an all-equal path: 0 deg, never NaN
+    end = np.array([[0, 0], [1, 0], [1, 1], [1, 1]], float)
+    np.testing.assert_array_equal(turning_angles(end), [90.0, 0.0])
     assert turning_angles(np.zeros((5, 3))).tolist() == [0.0, 0.0, 0.0]
     assert turning_angles(np.zeros((2, 2))).shape == (0,)
+    # a U-turn through a repeated vertex stays 180 deg
+    np.testing.assert_array_equal(turning_angles([[0, 0], [1, 0], [1, 0], [0, 0]]), [180.0, 180.0])
+
+
+def test_turning_angles_tiny_scales_rescaled():
+    rng = np.random.default_rng(8)
+    p = np.cumsum(rng.normal(size=(500, 2)), axis=0)
+    tiny = p * 2.0**-600  # exact scaling, |u|^2 |v|^2 underflows
+    np.testing.assert_array_equal(turning_angles(tiny), turning_angles(p))
+    for impl in IMPLS:
+        np.testing.assert_array_equal(impl(tiny, 30.0), impl(p, 30.0))
 
 
 def test_turning_angles_huge_coordinates_rescaled():
@@ -96,6 +111,8 @@ ELL = [[0, 0], [1, 0], [2, 0], [2, 1], [2, 2]]
 ZIGZAG = [[0, 0], [1, 0], [2, 1], [3, 1], [4, 0], [5, 0]]  # 45 deg turns
 COLLINEAR = [[0, 0], [1, 1], [2, 2], [3, 3]]
 REPEATED = [[0, 0], [1, 0], [1, 0], [2, 0], [2, 1]]
+CORNER_REPEATED = [[0, 0], [1, 0], [1, 0], [1, 1]]  # both copies of the corner: 90 deg
+REPEATED_ENDS = [[0, 0], [0, 0], [1, 0], [1, 1], [1, 1]]  # 0, 90, 0 deg
 PATH3D = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [1, 1, 1], [2, 2, 2]]  # 90, 90, 54.7
 UTURN = [[0, 0], [1, 0], [0, 0]]
 
@@ -113,8 +130,12 @@ CASES = [
     (ZIGZAG, 44.0, "text", [0, 1, 2, 3, 4, 5]),
     (COLLINEAR, 0.0, "pseudocode", [0, 1, 2, 3]),
     (COLLINEAR, 0.0, "text", [0, 3]),
-    (REPEATED, 30.0, "pseudocode", [0, 1, 2, 4]),  # degenerate -> 0 deg
+    (REPEATED, 30.0, "pseudocode", [0, 1, 2, 4]),  # copies of (1, 0): 0 deg
     (REPEATED, 30.0, "text", [0, 3, 4]),
+    (CORNER_REPEATED, 30.0, "pseudocode", [0, 3]),
+    (CORNER_REPEATED, 30.0, "text", [0, 1, 2, 3]),  # the corner survives
+    (REPEATED_ENDS, 30.0, "pseudocode", [0, 1, 3, 4]),
+    (REPEATED_ENDS, 30.0, "text", [0, 2, 4]),
     (PATH3D, 60.0, "pseudocode", [0, 3, 4]),
     (PATH3D, 60.0, "text", [0, 1, 2, 4]),
     (PATH3D, 50.0, "pseudocode", [0, 4]),
@@ -283,6 +304,33 @@ def paths(draw):
 
 
 thresholds = st.one_of(st.sampled_from(EXACT_THRESHOLDS), st.floats(0.0, 180.0))
+
+
+@st.composite
+def paths_with_repeats(draw):
+    """A float or grid path in which each waypoint appears 1-3 times in a row."""
+    p = draw(paths())
+    counts = draw(st.lists(st.integers(1, 3), min_size=len(p), max_size=len(p)))
+    return np.repeat(p, np.array(counts, dtype=int), axis=0)
+
+
+@settings(max_examples=200, deadline=None)
+@given(paths_with_repeats(), thresholds, st.sampled_from(RULES))
+def test_property_repeats_fast_equals_reference_and_dedup(p, t, rule):
+    ref = _kns_mask_numpy(p, t, rule)
+    np.testing.assert_array_equal(_kns_mask_jit(p, t, rule), ref)
+    # every copy of a repeated waypoint gets the angle of the deduplicated path
+    if len(p) > 2:
+        keep = np.ones(len(p), dtype=bool)
+        keep[1:] = (np.diff(p, axis=0) != 0).any(axis=1)
+        first = np.cumsum(keep) - 1  # index in the deduplicated path
+        dedup = p[keep]
+        a = turning_angles(p)
+        full = np.zeros(len(dedup))
+        full[1:-1] = turning_angles(dedup)
+        interior = (first[1:-1] > 0) & (first[1:-1] < len(dedup) - 1)
+        np.testing.assert_array_equal(a[interior], full[first[1:-1]][interior])
+        assert (a[~interior] == 0.0).all()
 
 
 @settings(max_examples=300, deadline=None)

@@ -1,0 +1,243 @@
+"""Run every ``benchmarks/perf`` benchmark and write the combined tables to ``docs/performance.md``.
+
+Each benchmark measures ours against its peers on the same input in the same
+run (medians, ratios of medians); this driver adds the machine (core count,
+load, package versions), the command line and a summary of the issue's
+targets, met or missed.
+
+Usage::
+
+    python benchmarks/perf/run_all.py [--quick] [--only kns,rdp,...] [--out docs/performance.md]
+
+``--quick`` runs the small sizes only (seconds instead of minutes).
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import os
+import shlex
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+
+import _common as C  # noqa: E402
+import bench_grid_apf  # noqa: E402
+import bench_harness  # noqa: E402
+import bench_kns  # noqa: E402
+import bench_rdp  # noqa: E402
+import bench_validity  # noqa: E402
+
+BENCHES = {
+    "kns": bench_kns,
+    "rdp": bench_rdp,
+    "grid_apf": bench_grid_apf,
+    "validity": bench_validity,
+    "harness": bench_harness,
+}
+PACKAGES = ("kns-ompl", "numpy", "numba", "shapely", "simplification", "rdp", "ompl", "python-fcl")
+#: KNS target: kns_mask / np.copy [-] at KNS_TARGET_N waypoints.
+KNS_TARGET = 5.0
+KNS_TARGET_N = 10**6
+#: RDP target: each variant / shapely [-] (at most 1: at least as fast).
+RDP_TARGET = 1.0
+DEFAULT_OUT = C.REPO_ROOT / "docs" / "performance.md"
+
+
+def _yn(flag) -> str:
+    return {True: "yes", False: "NO", None: "-"}[flag]
+
+
+def _met(flag: bool) -> str:
+    return "met" if flag else "**missed**"
+
+
+# --------------------------------------------------------------------------
+# KNS and RDP tables (their modules print fixed-width text; markdown here)
+# --------------------------------------------------------------------------
+def _by_size(rows: list[dict]) -> dict:
+    out: dict = {}
+    for r in rows:
+        if r["method"] != "jit_warmup":
+            out.setdefault((r["kind"], r["n"]), {})[r["method"]] = r
+    return out
+
+
+def kns_markdown(rows: list[dict]) -> str:
+    lines = ["| path | N | `np.copy` | plain Python loop | numpy/arccos reference | `kns_mask` (ours) "
+             "| ours / `np.copy` | kept | ours == reference |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|---|"]
+    for (kind, n), m in _by_size(rows).items():
+        loop = m["python_loop"]
+        loop_cell = "skipped" if loop["skipped"] else C.fmt_ms(loop["median_ms"])
+        lines.append(
+            f"| {kind} | {n:,} | {C.fmt_ms(m['np.copy']['median_ms'])} | {loop_cell} "
+            f"| {C.fmt_ms(m['numpy_ref']['median_ms'])} | {C.fmt_ms(m['kns_mask']['median_ms'])} "
+            f"| {C.fmt_ratio(m['kns_mask']['ratio_vs_copy'])} | {m['kns_mask']['kept']:,} "
+            f"| {_yn(m['kns_mask']['same_as_ref'])} |")
+    return "\n".join(lines)
+
+
+def kns_targets(rows: list[dict]) -> list[dict]:
+    sizes = _by_size(rows)
+    out = []
+    for kind in dict.fromkeys(k for k, _ in sizes):
+        what = f"KNS `kns_mask` on a {kind} of {KNS_TARGET_N:,} waypoints, / `np.copy`"
+        r = sizes.get((kind, KNS_TARGET_N), {}).get("kns_mask")
+        if r is None:
+            out.append({"what": what, "value": "not run (--quick)", "target": f"<= {KNS_TARGET:.0f}x", "met": None})
+            continue
+        out.append({"what": what, "value": C.fmt_ratio(r["ratio_vs_copy"]), "target": f"<= {KNS_TARGET:.0f}x",
+                    "met": r["ratio_vs_copy"] <= KNS_TARGET and r["same_as_ref"]})
+    return out
+
+
+RDP_COLUMNS = ("line", "segment", "line_numpy", "segment_numpy", "shapely", "simplification", "rdp_pkg")
+
+
+def rdp_markdown(rows: list[dict]) -> str:
+    head = ("| path | N | ours `line` | ours `segment` | numpy `line` | numpy `segment` | shapely (GEOS) "
+            "| simplification | `rdp` package | line == `rdp` | segment == shapely |")
+    lines = [head, "|---|---:|" + "---:|" * len(RDP_COLUMNS) + "---|---|"]
+    for (kind, n), m in _by_size(rows).items():
+        cells = []
+        for method in RDP_COLUMNS:
+            r = m[method]
+            cell = "skipped" if r["skipped"] else C.fmt_ms(r["median_ms"])
+            if method != "shapely" and not r["skipped"]:
+                cell += f" ({C.fmt_ratio(r['ratio_vs_shapely'])})"
+            cells.append(cell)
+        lines.append(f"| {kind} | {n:,} | " + " | ".join(cells)
+                     + f" | {_yn(m['line']['agrees'])} | {_yn(m['segment']['agrees'])} |")
+    return "\n".join(lines)
+
+
+def rdp_targets(rows: list[dict]) -> list[dict]:
+    sizes = _by_size(rows)
+    out = []
+    for variant in ("line", "segment"):
+        ratios = [m[variant]["ratio_vs_shapely"] for m in sizes.values()]
+        worst = max(ratios)
+        top = max(n for _, n in sizes)
+        at_top = max(m[variant]["ratio_vs_shapely"] for (_, n), m in sizes.items() if n == top)
+        numpy_ok = all(m[f"{variant}_numpy"]["agrees"] for m in sizes.values())
+        out.append({"what": f"RDP `{variant}` / shapely, {top:,} waypoints (worst over all sizes: "
+                            f"{C.fmt_ratio(worst)})",
+                    "value": C.fmt_ratio(at_top), "target": f"<= {RDP_TARGET:.0f}x",
+                    "met": worst <= RDP_TARGET and numpy_ok})
+    return out
+
+
+def validity_targets(rows: list[dict]) -> list[dict]:
+    r = next(r for r in rows if r["call"] == "RRTConnect solve")
+    free = next(r for r in rows if r["call"] == "isValid" and r["kind"] == "free")
+    return [{"what": "RRTConnect on SE07, median solve, plain-Python checker / ours (FCL); "
+                     f"`isValid` on free states {C.fmt_ratio(free['ratio'])}",
+             "value": C.fmt_ratio(r["ratio"]), "target": "none set (measured)", "met": None}]
+
+
+# --------------------------------------------------------------------------
+# Driver
+# --------------------------------------------------------------------------
+def machine_markdown(info: dict, load_end: float | None) -> str:
+    pkgs = ", ".join(f"{p} {info[p]}" for p in PACKAGES)
+    geos = f", GEOS {info['geos']}" if "geos" in info else ""
+    return (f"Machine: {info['cpu_count']} cores ({info['usable_cores']} usable), {info['processor']}, "
+            f"Python {info['python']}; load average (1 min) {info['load_avg_1m']} at the start, "
+            f"{load_end} at the end.\n\nPackages: {pkgs}{geos}.")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="small sizes / few repeats only")
+    ap.add_argument("--only", default=",".join(BENCHES),
+                    help=f"comma-separated subset of {', '.join(BENCHES)} (default: all)")
+    ap.add_argument("--out", type=Path, default=DEFAULT_OUT, help="markdown file to write (default: %(default)s)")
+    args = ap.parse_args(argv)
+    names = [n.strip() for n in args.only.split(",") if n.strip()]
+    unknown = sorted(set(names) - set(BENCHES))
+    if unknown:
+        ap.error(f"unknown benchmark(s) {', '.join(unknown)}; valid: {', '.join(BENCHES)}")
+
+    info = C.machine_info(PACKAGES)
+    C.print_machine_info(info)
+    results, seconds = {}, {}
+    for name in names:
+        print(f"== {name} ...", flush=True)
+        t0 = time.perf_counter()
+        results[name] = BENCHES[name].run(quick=args.quick)
+        seconds[name] = time.perf_counter() - t0
+        print(f"   {seconds[name]:.0f} s", flush=True)
+    load_end = round(os.getloadavg()[0], 2) if hasattr(os, "getloadavg") else None
+
+    targets: list[dict] = []
+    sections = []
+    if "kns" in results:
+        targets += kns_targets(results["kns"])
+        sections.append(("KNS waypoint reduction (`kns_ompl.postprocess._kns_kernel`)",
+                         "Median [ms]; ratio to `np.copy` of the same path (the memory-bandwidth floor). "
+                         f"Threshold {bench_kns.THRESHOLD_DEG} deg, rule `{bench_kns.RULE}`.",
+                         kns_markdown(results["kns"])))
+    if "rdp" in results:
+        targets += rdp_targets(results["rdp"])
+        sections.append(("RDP (`kns_ompl.postprocess._rdp_kernel`)",
+                         f"Median [ms] (ratio to shapely), epsilon {bench_rdp.EPSILON}. `line`: distance to the "
+                         "line through the end points (the `rdp` package's rule); `segment`: distance to the "
+                         "segment (shapely's and simplification's rule). numpy = the pure-numpy fallback.",
+                         rdp_markdown(results["rdp"])))
+    if "grid_apf" in results:
+        t = bench_grid_apf.target(results["grid_apf"])
+        targets += [t] if t else []
+        sections.append(("Grid APF potential map and descent (`kns_ompl.planners._potentials`)",
+                         "Median [ms]. Ours: vectorised map + best-neighbour table + descent; peer: per-cell "
+                         "pure-Python map + plain-Python neighbour-scan descent; ratio = peer / ours.",
+                         bench_grid_apf.markdown(results["grid_apf"])))
+    if "validity" in results:
+        targets += validity_targets(results["validity"])
+        sections.append(("Validity checking through OMPL (`kns_ompl.collision`, `FclStateValidityChecker`)",
+                         "Median cost per call through `SpaceInformation` into the Python checker; ratio = "
+                         "plain-Python analytic checker / ours (above 1: ours is faster).",
+                         bench_validity.markdown(results["validity"])))
+    if "harness" in results:
+        targets += bench_harness.targets(results["harness"])
+        sections.append(("Benchmark harness (`kns-ompl bench`)", "", bench_harness.markdown(results["harness"])))
+
+    command = "python benchmarks/perf/run_all.py" + "".join(f" {shlex.quote(a)}" for a in (argv or sys.argv[1:]))
+    lines = [
+        "# Performance",
+        "",
+        "Every row measures ours and its peers on the same input in the same process, one after the other: "
+        "medians of repeated calls after one untimed warm-up, and ratios of those medians. The machine is a "
+        "shared 2-core VM, so absolute times move between runs; the ratios are the comparison.",
+        "",
+        f"Produced by `{command}` on {datetime.date.today().isoformat()} "
+        f"({sum(seconds.values()):.0f} s: " + ", ".join(f"{k} {v:.0f} s" for k, v in seconds.items()) + ").",
+        "",
+        machine_markdown(info, load_end),
+        "",
+        "## Targets",
+        "",
+        "| measure | result | target | |",
+        "|---|---:|---|---|",
+    ]
+    for t in targets:
+        lines.append(f"| {t['what']} | {t['value']} | {t['target']} | {'-' if t['met'] is None else _met(t['met'])} |")
+    for title, note, table in sections:
+        lines += ["", f"## {title}", ""]
+        if note:
+            lines += [note, ""]
+        lines.append(table)
+    text = "\n".join(lines) + "\n"
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(text)
+    print(text)
+    print(f"written to {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
