@@ -19,7 +19,8 @@ from ._validate import Reader, load_toml_or_yaml
 from .errors import ScenarioError
 from .geometry import signed_distance_to_boxes, signed_distance_to_discs
 
-__all__ = ["Scenario", "load_scenario", "scenario_from_dict", "builtin_scenarios", "DEFAULTS"]
+__all__ = ["Scenario", "load_scenario", "scenario_from_dict", "scenario_to_toml", "builtin_scenarios",
+           "DEFAULTS"]
 
 DEFAULT_ROBOT_RADIUS = 0.5      # [m]
 DEFAULT_DISC_RADIUS = 1.0       # [m] the paper's obstacles are points; this is their physical size
@@ -175,6 +176,62 @@ def scenario_from_dict(data: dict, source: str = "<scenario>", default_name: str
     _check_endpoint(r, scenario, "start", start)
     _check_endpoint(r, scenario, "goal", goal)
     return scenario
+
+
+def scenario_to_toml(scenario: Scenario) -> str:
+    """The scenario file (TOML) of ``scenario``: loading it gives the same world, value for value.
+
+    Numbers are written as Python's shortest round-trip text, so start, goal,
+    bounds and obstacles read back bit-identical; ``bounds`` and the collision
+    resolution (when set) are always written out.
+    """
+    s = scenario
+
+    def num(v) -> str:
+        return repr(float(v))
+
+    def vec(v) -> str:
+        return "[" + ", ".join(num(x) for x in v) + "]"
+
+    lines = [f"name = {_toml_string(s.name)}"]
+    lines += [f"{key} = {_toml_string(value)}" for key, value in
+              (("description", s.description), ("source", s.source), ("notes", s.notes)) if value]
+    lines += [f"robot_radius = {num(s.robot_radius)}", f"start = {vec(s.start)}", f"goal = {vec(s.goal)}"]
+    if s.goal_tolerance != DEFAULT_GOAL_TOLERANCE:
+        lines.append(f"goal_tolerance = {num(s.goal_tolerance)}")
+    lines += [f"bounds = [{vec(s.bounds[0])}, {vec(s.bounds[1])}]", "obstacles = ["]
+    lines += [f'  {{ type = "disc", center = {vec(d[:2])}, radius = {num(d[2])} }},' for d in s.discs]
+    lines += [f'  {{ type = "box", min = {vec(b[:2])}, max = {vec(b[2:])} }},' for b in s.boxes]
+    lines.append("]")
+    if s.collision_resolution is not None:
+        lines += ["", "[collision]", f"resolution = {num(s.collision_resolution)}"]
+    for planner, params in s.planner_params.items():
+        lines += ["", f"[planners.{_toml_key(planner)}]"]
+        lines += [f"{_toml_key(k)} = {_toml_value(v)}" for k, v in params.items()]
+    return "\n".join(lines) + "\n"
+
+
+def _toml_string(text: str) -> str:
+    import json
+
+    return json.dumps(str(text), ensure_ascii=False)  # a JSON string is a TOML basic string
+
+
+def _toml_key(key: str) -> str:
+    bare = key.replace("-", "").replace("_", "")
+    return key if bare.isascii() and bare.isalnum() else _toml_string(key)
+
+
+def _toml_value(value) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, float)):
+        return repr(value)
+    if isinstance(value, str):
+        return _toml_string(value)
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    raise TypeError(f"cannot write {type(value).__name__} to a scenario file")
 
 
 def _read_obstacles(r: Reader, data: dict) -> tuple[np.ndarray, np.ndarray]:

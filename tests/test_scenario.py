@@ -102,3 +102,15 @@ def test_missing_file_and_unknown_name(run_cli, tmp_path):
         load_scenario(tmp_path / "absent.toml")
     code, _, err = run_cli("plan", "SE99")
     assert code == 2 and "unknown scenario 'SE99'" in err and "SE01" in err
+
+
+@pytest.mark.parametrize("name", ["SE01", "SE04-table7", "SE11"])
+def test_scenario_to_toml_loads_back_the_same_world(name, tmp_path):
+    from kns_ompl.scenario import scenario_to_toml
+
+    s = load_scenario(name)
+    back = load_scenario(write(tmp_path, scenario_to_toml(s), f"{name}.toml"))
+    for field in ("start", "goal", "bounds", "discs", "boxes"):
+        np.testing.assert_array_equal(getattr(back, field), getattr(s, field))
+    assert (back.name, back.robot_radius, back.goal_tolerance, back.collision_resolution, back.planner_params) == (
+        s.name, s.robot_radius, s.goal_tolerance, s.collision_resolution, s.planner_params)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+import logging
 import os
 import sys
 from pathlib import Path
@@ -13,30 +15,39 @@ def register(sub) -> None:
     p = sub.add_parser("bench", help="run a benchmark config (OMPL logs + Planner Arena database)",
                        description="Run every planner of a benchmark config on every scenario, applying every "
                                    "post-processor to each run's raw path. Writes DIR/benchmark.db (Planner "
-                                   "Arena's format) and one OMPL .log per finished experiment into DIR.")
+                                   "Arena's format) and one OMPL .log per finished experiment into DIR. The runs "
+                                   "execute in local processes or on a Dask cluster (docs/dask.md).")
     p.add_argument("config", help="benchmark config file (.toml or .yaml); format in docs/benchmark.md")
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created if missing)")
-    p.add_argument("--jobs", type=int, default=1, metavar="N", help="worker processes (default 1: serial)")
     p.add_argument("--resume", action="store_true",
                    help="complete an interrupted run of the same config in DIR instead of adding a new one")
+    p.add_argument("--executor", default="local", choices=("local", "dask", "dask-local"),
+                   help="where the runs execute: local (default) worker processes (--jobs), an existing Dask "
+                        "scheduler (dask, --scheduler) or a Dask cluster started here (dask-local, --workers)")
+    p.add_argument("--jobs", type=int, default=None, metavar="N",
+                   help="worker processes of --executor local (default 1: serial)")
+    p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="address of the Dask scheduler (--executor dask)")
+    p.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="worker processes of --executor dask-local (default: the CPU count)")
+    p.add_argument("--connect-timeout", type=float, default=5.0, metavar="SECONDS",
+                   help="time to reach the Dask scheduler (default 5)")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
-    from ..harness import load_config, run_benchmark
+    from ..harness import load_config, make_executor, run_benchmark
+    from ..harness.runner import CONSOLE_FILE
     from . import EXIT_INTERRUPTED
 
-    if args.jobs < 1:
-        raise ConfigError(f"--jobs must be >= 1, got {args.jobs}")
-    cpus = os.cpu_count() or 1
-    if args.jobs > 4 * cpus:
-        raise ConfigError(f"--jobs {args.jobs} is more than 4x the {cpus} CPUs of this machine")
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise ConfigError(f"--out {args.out!r} is a file, not a folder")
     config = load_config(args.config)
     try:
-        summary = run_benchmark(config, out, jobs=args.jobs, resume=args.resume)
+        with _quiet_dask(args.executor != "local"), make_executor(
+                args.executor, jobs=args.jobs, scheduler=args.scheduler, workers=args.workers,
+                console=out / CONSOLE_FILE, connect_timeout=args.connect_timeout) as executor:
+            summary = run_benchmark(config, out, resume=args.resume, executor=executor)
     except KeyboardInterrupt:
         print(f"kns-ompl bench: interrupted; the finished runs are in {out / 'benchmark.db'}; "
               f"run again with --resume to finish", file=sys.stderr)
@@ -46,9 +57,28 @@ def run(args) -> int:
         log = f" -> {e['log']}" if e["log"] else ""
         print(f"{e['name']:<14} experiment {e['id']}: {state}{e['done']}/{e['runs']} runs{log}")
     skipped = f", {summary.skipped} already done" if summary.skipped else ""
-    print(f"{summary.ran} runs in {summary.seconds:.1f} s{skipped}; database {summary.database}")
+    rate = f" ({summary.ran / summary.seconds:.1f} runs/s)" if summary.ran and summary.seconds > 0 else ""
+    print(f"{summary.ran} runs in {summary.seconds:.1f} s{rate}{skipped}; database {summary.database}")
     if summary.warnings:
         total = sum(summary.warnings.values())
         print(f"kns-ompl bench: warning: {total} problems in the runs ({len(summary.warnings)} distinct, "
               f"printed above)", file=sys.stderr)
     return 0
+
+
+@contextlib.contextmanager
+def _quiet_dask(quiet: bool):
+    """Dask's log handlers stay quiet (unless KNS_OMPL_DEBUG is set): failures come back as one line each."""
+    quiet = quiet and not os.environ.get("KNS_OMPL_DEBUG")
+    if quiet:
+        with contextlib.suppress(ImportError):  # make_executor says how to install it
+            import distributed  # noqa: F401  (importing it sets up the handlers quieted here)
+    handlers = logging.getLogger("distributed").handlers if quiet else []
+    levels = [h.level for h in handlers]
+    for handler in handlers:
+        handler.setLevel(logging.CRITICAL)
+    try:
+        yield
+    finally:
+        for handler, level in zip(handlers, levels):
+            handler.setLevel(level)

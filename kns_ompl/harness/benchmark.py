@@ -181,8 +181,9 @@ def run_benchmark(config: BenchmarkConfig, out_dir, jobs: int = 1, resume: bool 
         Complete the latest experiment of the same name and configuration found in the
         database instead of starting a new one; only its missing runs are run.
     executor : optional
-        Anything with ``results(tasks)`` and ``close()`` (see :mod:`.runner`); by default
-        ``LocalExecutor(jobs)``, with OMPL's messages in ``out_dir/benchmark.console``.
+        Anything with ``results(tasks)`` and ``close()`` (see :mod:`.runner`), such as a
+        :class:`~.executors.DaskExecutor`; by default ``LocalExecutor(jobs)``, with OMPL's
+        messages in ``out_dir/benchmark.console``. It is closed on return.
     progress : bool, optional
         Show a progress bar; default: on a terminal outside CI.
 

@@ -10,14 +10,20 @@ field, the way scenario files report mistakes::
     time_limit = 0.5              # [s] per run
     memory_limit = 1024           # [MB] per run
     seed = 1
-    scenarios = ["SE01", "worlds/corridor.toml"]    # built-in names or files (relative to this file)
+    scenarios = ["SE01", "worlds/corridor.toml", "more/*.toml"]   # names, files, globs (relative to this file)
     planners = ["grid-apf", { name = "rrtconnect", label = "RRTConnect_r5", params = { range = 5.0 } }]
     postprocessors = ["kns", "rdp:epsilon=0.5", { name = "kns-safe", params = { margin = 0.2 } }]
+
+    [worlds]                      # generated worlds (kns_ompl.worlds), experiments after the scenarios
+    count = 100
+    seed = 7                      # default: the config's seed
+    obstacles = [6, 14]
 """
 
 from __future__ import annotations
 
 import dataclasses
+import glob
 import re
 from pathlib import Path
 
@@ -29,10 +35,12 @@ from .runner import DEFAULT_MEMORY_LIMIT, DEFAULT_RUNS, DEFAULT_SEED, DEFAULT_TI
 
 __all__ = ["BenchmarkConfig", "PlannerSpec", "PostSpec", "load_config", "config_from_dict"]
 
-_TOP_FIELDS = frozenset({"name", "description", "scenarios", "planners", "postprocessors", "runs",
+_TOP_FIELDS = frozenset({"name", "description", "scenarios", "worlds", "planners", "postprocessors", "runs",
                          "time_limit", "memory_limit", "seed"})
 _ENTRY_FIELDS = frozenset({"name", "label", "params"})
 _SCENARIO_FIELDS = frozenset({"scenario", "label"})
+_WORLDS_FIELDS = frozenset({"count", "seed", "obstacles", "radius", "boxes", "clutter", "bounds", "robot_radius"})
+_GLOB_CHARS = frozenset("*?[")
 
 # OMPL reads a planner name as one line and an experiment name as one word; SQLite column
 # names are built from post-processor labels, so those start with a letter.
@@ -99,7 +107,8 @@ class BenchmarkConfig:
     name : str
         Benchmark name (default: the file name without suffix).
     scenarios : tuple of (label, Scenario)
-        One OMPL experiment each; ``label`` is the experiment name (one word).
+        One OMPL experiment each; ``label`` is the experiment name (one word). The
+        generated worlds of a ``[worlds]`` table come last, named ``W<seed>-<index>``.
     planners : tuple of PlannerSpec
     postprocessors : tuple of PostSpec
         ``none`` (the raw path) first, always.
@@ -157,7 +166,7 @@ def config_from_dict(data: dict, source: str = "<config>", base_dir=".", default
     memory_limit = r.number(data, "memory_limit", default=DEFAULT_MEMORY_LIMIT, minimum=0.0,
                             exclusive_minimum=True)
     seed = r.integer(data, "seed", default=DEFAULT_SEED, minimum=0)
-    scenarios = _read_scenarios(r, data, Path(base_dir))
+    scenarios = _read_scenarios(r, data, Path(base_dir), seed)
     planners = _read_planners(r, data, scenarios[0][1])
     posts = _read_postprocessors(r, data)
     return BenchmarkConfig(source=source, name=name, description=description, scenarios=scenarios,
@@ -183,31 +192,74 @@ def _entry(r: Reader, item, where: str, example: str) -> tuple[str, str | None, 
     return r.string(item, "name", where), label, r.table(item, "params", where, default={})
 
 
-def _read_scenarios(r: Reader, data: dict, base_dir: Path) -> tuple:
+def _read_scenarios(r: Reader, data: dict, base_dir: Path, seed: int) -> tuple:
+    if "scenarios" not in data and "worlds" not in data:
+        raise r.fail("scenarios", "missing; list scenarios (built-in names, files or patterns) or add a [worlds] table")
+    items = _entries(r, data, "scenarios", required="worlds" not in data)
     out, seen = [], {}
-    for i, item in enumerate(_entries(r, data, "scenarios")):
+
+    def add(label: str, scenario: Scenario, where: str) -> None:
+        if label in seen:
+            raise r.fail(where, f"experiment {label!r} is already {seen[label]}; give one a distinct label")
+        seen[label] = where
+        out.append((label, scenario))
+
+    for i, item in enumerate(items):
         where = f"scenarios[{i}]"
         if isinstance(item, dict):
             r.reject_unknown(item, _SCENARIO_FIELDS, where)
             ref = r.string(item, "scenario", where)
             label = r.string(item, "label", where, default=None) if "label" in item else None
+            if _GLOB_CHARS & set(ref):
+                raise r.fail(where, f"{ref!r} is a pattern; a label names one scenario, so give a file")
         elif isinstance(item, str):
             ref, label = item, None
         else:
-            raise r.fail(where, 'expected a scenario name or file, or { scenario = "SE04", label = "SE04b" }')
-        try:
-            scenario = load_scenario(_scenario_ref(ref, base_dir))
-        except KnsError as exc:
-            raise r.fail(where, str(exc)) from None
-        label = label if label is not None else scenario.name
-        if not _EXPERIMENT_LABEL.match(label):
-            raise r.fail(where, f"experiment name {label!r} must be one word of letters, digits, '_', '.', "
-                                "'+' or '-' (OMPL logs read it as one word); give a label")
-        if label in seen:
-            raise r.fail(where, f"experiment {label!r} is already scenarios[{seen[label]}]; give one a distinct label")
-        seen[label] = i
-        out.append((label, scenario))
+            raise r.fail(where, 'expected a scenario name, file or pattern, or { scenario = "SE04", label = "SE04b" }')
+        for scenario in _load_scenarios(r, ref, base_dir, where):
+            name = label if label is not None else scenario.name
+            if not _EXPERIMENT_LABEL.match(name):
+                raise r.fail(where, f"experiment name {name!r} must be one word of letters, digits, '_', '.', "
+                                    "'+' or '-' (OMPL logs read it as one word); give a label")
+            add(name, scenario, where)
+    for scenario in _read_worlds(r, data, seed):
+        add(scenario.name, scenario, "worlds")
     return tuple(out)
+
+
+def _load_scenarios(r: Reader, ref: str, base_dir: Path, where: str) -> list[Scenario]:
+    """The scenario ``ref`` names, or those of the files a glob pattern matches (sorted)."""
+    if _GLOB_CHARS & set(ref):
+        pattern = ref if Path(ref).is_absolute() else str(base_dir / ref)
+        refs = sorted(Path(p) for p in glob.glob(pattern, recursive=True) if Path(p).is_file())
+        if not refs:
+            raise r.fail(where, f"pattern {ref!r} matches no file (relative to {base_dir})")
+    else:
+        refs = [_scenario_ref(ref, base_dir)]
+    try:
+        return [load_scenario(p) for p in refs]
+    except KnsError as exc:
+        raise r.fail(where, str(exc)) from None
+
+
+def _read_worlds(r: Reader, data: dict, seed: int) -> list[Scenario]:
+    """The worlds a ``[worlds]`` table generates (none without one)."""
+    from ..worlds import WorldOptionError, WorldOptions, generate_world
+
+    if "worlds" not in data:
+        return []
+    table = r.table(data, "worlds")
+    r.reject_unknown(table, _WORLDS_FIELDS, "worlds")
+    count = r.integer(table, "count", "worlds", minimum=1)
+    world_seed = r.integer(table, "seed", "worlds", default=seed, minimum=0)
+    options = {key: table[key] for key in _WORLDS_FIELDS - {"count", "seed"} if key in table}
+    try:
+        generator = WorldOptions(**options)
+        return [generate_world(i, world_seed, generator) for i in range(count)]
+    except WorldOptionError as exc:
+        raise r.fail(f"worlds.{exc.field}", exc.problem) from None
+    except KnsError as exc:
+        raise r.fail("worlds", str(exc)) from None
 
 
 def _scenario_ref(ref: str, base_dir: Path):

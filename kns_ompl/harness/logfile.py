@@ -10,9 +10,9 @@ harness's database holds.
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
+from .._io import write_text_atomic
 from .properties import format_value
 
 __all__ = ["format_log", "write_log", "log_name", "block_text"]
@@ -83,11 +83,4 @@ def format_log(experiment: dict, enums: dict[str, list[str]], planners: list[dic
 
 def write_log(path, text: str) -> Path:
     """Write ``text`` to ``path`` atomically (a temporary file in the same folder, then a rename)."""
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp")
-    with open(tmp, "w", encoding="utf-8") as fh:
-        fh.write(text)
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
-    return path
+    return write_text_atomic(path, text)

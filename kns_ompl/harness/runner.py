@@ -12,8 +12,9 @@ Executor seam: an executor turns an iterable of tasks into an iterator of
 ``results(tasks)``, and is a context manager (``close()`` stops its workers).
 It owns failures of its workers: a task whose worker died is retried once and
 then reported as :func:`crashed_run`. :class:`LocalExecutor` runs the tasks
-in this process (``jobs=1``) or in a pool of ``jobs`` processes; other
-executors (e.g. on a cluster) only need the same two methods.
+in this process (``jobs=1``) or in a pool of ``jobs`` processes;
+:class:`~kns_ompl.harness.executors.DaskExecutor` on a Dask cluster. Other
+executors only need the same two methods.
 """
 
 from __future__ import annotations
@@ -43,7 +44,8 @@ if TYPE_CHECKING:
 
 __all__ = [
     "Request", "Task", "derive_seed", "build_planner", "run_task", "crashed_run", "LocalExecutor",
-    "prepare_process", "CONSOLE_FILE", "DEFAULT_RUNS", "DEFAULT_TIME_LIMIT", "DEFAULT_MEMORY_LIMIT", "DEFAULT_SEED",
+    "prepare_process", "release_process", "CONSOLE_FILE",
+    "DEFAULT_RUNS", "DEFAULT_TIME_LIMIT", "DEFAULT_MEMORY_LIMIT", "DEFAULT_SEED",
 ]
 
 #: OMPL messages of the runs go to this file in the output folder (OMPL's ``*.console``).
@@ -227,6 +229,11 @@ def prepare_process(console: str | Path | None = None, quiet: bool = True) -> No
     postprocess.warm_up()
 
 
+def release_process() -> None:
+    """Undo :func:`prepare_process`: OMPL's messages go where they went before."""
+    _MESSAGES.close()
+
+
 def _prepare_worker(console) -> None:
     """Pool initializer: Ctrl-C is the main process's to handle (it stops the workers); then prepare."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -281,7 +288,7 @@ class LocalExecutor:
             self._stop_pool(self._pool, force)
             self._pool = None
         if self._prepared:
-            _MESSAGES.close()
+            release_process()
             self._prepared = False
 
     # -- serial --------------------------------------------------------------------------

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 from harness_helpers import SMALL, bench, write
 
@@ -56,6 +57,14 @@ BROKEN = [
     ("postprocessors = [{ name = 'kns', label = '3kns' }]", "postprocessors[0].label: '3kns' must start with a letter"),
     ("postprocessors = [42]", "postprocessors[0]: expected a name or a table"),
     ("runs = [", "syntax error"),
+    ("scenarios = ['nowhere/*.toml']", "scenarios[0]: pattern 'nowhere/*.toml' matches no file"),
+    ("scenarios = [{ scenario = '*.toml', label = 'x' }]", "scenarios[0]: '*.toml' is a pattern"),
+    ("worlds = { count = 0 }", "worlds.count: must be >= 1, got 0"),
+    ("worlds = { seed = 2 }", "worlds.count: missing required field"),
+    ("worlds = { count = 2, clutter = 1.5 }", "worlds.clutter: a fraction in [0, 1], got 1.5"),
+    ("worlds = { count = 2, radius = [2.0, 1.0] }", "worlds.radius: min 2 exceeds max 1"),
+    ("worlds = { count = 2, colour = 1 }", "worlds.colour: unknown field"),
+    ("worlds = 3", "worlds: expected a table"),
 ]
 
 
@@ -68,6 +77,31 @@ def test_a_broken_config_gives_one_line_naming_file_and_field(tmp_path, line, me
         load_config(config)
     text = str(info.value)
     assert "\n" not in text and text.startswith(str(config)) and message in text
+
+
+def test_generated_worlds_and_scenario_patterns(tmp_path):
+    from kns_ompl.worlds import generate_world, WorldOptions, write_worlds
+
+    write_worlds([generate_world(i, 5, WorldOptions(obstacles=(3, 4))) for i in (1, 0)], tmp_path / "gen")
+    config = write(tmp_path / "w.toml", """\
+seed = 9
+scenarios = ["SE01", "gen/W5-*.toml"]
+planners = ["grid-apf"]
+[worlds]
+count = 2
+obstacles = [3, 4]
+""")
+    c = load_config(config)
+    assert [name for name, _ in c.scenarios] == ["SE01", "W5-0000", "W5-0001", "W9-0000", "W9-0001"]
+    generated = dict(c.scenarios)
+    assert np.array_equal(generated["W9-0001"].discs, generate_world(1, 9, WorldOptions(obstacles=(3, 4))).discs)
+    assert all(3 <= generated[n].obstacle_count <= 4 for n in generated if n != "SE01")
+    only = load_config(write(tmp_path / "only.toml", 'planners = ["grid-apf"]\n[worlds]\ncount = 1\nseed = 5\n'))
+    assert [name for name, _ in only.scenarios] == ["W5-0000"]
+    clash = write(tmp_path / "clash.toml", 'scenarios = ["gen/W5-0000.toml"]\nplanners = ["grid-apf"]\n'
+                                           '[worlds]\ncount = 1\nseed = 5\n')
+    with pytest.raises(ConfigError, match="worlds: experiment 'W5-0000' is already scenarios\\[0\\]"):
+        load_config(clash)
 
 
 def test_the_command_line_reports_config_and_argument_errors_in_one_line(tmp_path):
@@ -100,12 +134,14 @@ postprocessors: ["kns:threshold=20"]
     assert c.postprocessors[1].resolved["threshold"] == 20.0
 
 
-@pytest.mark.parametrize("name", ["smoke", "paper", "sampling"])
+@pytest.mark.parametrize("name", ["smoke", "paper", "sampling", "sweep100"])
 def test_the_shipped_configs_are_valid(name):
     from pathlib import Path
 
     c = load_config(Path(__file__).resolve().parents[2] / "benchmarks" / f"{name}.toml")
     assert c.name == name and c.postprocessors[0].name == "none"
+    if name == "sweep100":
+        assert [e for e, _ in c.scenarios] == [f"W100-{i:04d}" for i in range(100)] and c.run_count == 400
     if name == "paper":
         assert [e for e, _ in c.scenarios] == ["SE01", "SE02", "SE03", "SE04-table7", "SE04"] + [
             f"SE{i:02d}" for i in range(5, 13)]
