@@ -2,8 +2,7 @@
 
 Obstacles are extruded into tall FCL prisms (``Cylinder`` for discs, ``Box`` for
 boxes) and the robot is an FCL ``Sphere`` moving in the z = 0 plane, so FCL's
-3-D distances are exactly the planar ones (signed: negative = penetration
-depth). One :class:`World` serves OMPL (through
+3-D distances are exactly the planar ones. One :class:`World` serves OMPL (through
 :class:`kns_ompl.ompl_adapter.FclStateValidityChecker`), the post-processors
 and the metrics.
 
@@ -14,8 +13,10 @@ too); every other state is decided by FCL's narrow phase against the
 obstacles whose AABBs it overlaps.  Clearances always come from FCL: the
 least pairwise FCL distance over the obstacles that can be nearest (all of
 them for one state, FCL's tree beyond ``PAIRWISE_MAX_OBSTACLES``; for many
-states those that numpy bounds cannot rule out), and FCL's signed distance
-when the robot touches an obstacle.
+states those that numpy bounds cannot rule out). When FCL finds the robot
+touching an obstacle, the (negative) clearance is minus the penetration depth
+from the exact planar formula (:mod:`kns_ompl.geometry`): FCL's EPA gives
+depths only to about 1e-4 m, and not reproducibly.
 
 A World is not thread-safe: it moves one robot object between queries.  Its
 geometry is fixed at construction (use :meth:`World.inflated` or a new
@@ -29,6 +30,7 @@ import math
 import fcl
 import numpy as np
 
+from .geometry import signed_distance_to_boxes, signed_distance_to_discs, signed_distance_to_obstacles
 from .scenario import Scenario
 
 __all__ = ["World", "default_resolution", "max_undetected_penetration"]
@@ -106,7 +108,6 @@ class World:
         # a result at -inf is never written, so a narrow-phase query costs just FCL's own computation.
         self._unwritten = fcl.DistanceResult()
         self._unwritten.min_distance = -math.inf
-        self._signed_request = fcl.DistanceRequest(enable_signed_distance=True)
         self._nearest_request = fcl.DistanceRequest(enable_nearest_points=True)
         self._box = None if self.bounds is None else tuple(map(float, self.bounds.ravel()))  # x0, y0, x1, y1
         self._aabbs = self._obstacle_aabbs()
@@ -185,7 +186,7 @@ class World:
                 best = d
         if best > 0:  # exact (analytic sphere-cylinder / sphere-box), the value FCL's tree returns
             return float(best)
-        return self._signed_clearance()
+        return self._penetration(q)
 
     def _tree_clearance(self, q) -> float:
         self._place(q)
@@ -193,13 +194,17 @@ class World:
         self._manager.distance(self._robot, data, fcl.defaultDistanceCallback)
         if data.result.min_distance > 0:  # exact (analytic sphere-cylinder / sphere-box)
             return float(data.result.min_distance)
-        return self._signed_clearance()
+        return self._penetration(q)
 
-    def _signed_clearance(self) -> float:
-        """Penetration depth (<= 0) [m] of the robot where it was last placed, via GJK/EPA."""
-        data = fcl.DistanceData(request=self._signed_request)
-        self._manager.distance(self._robot, data, fcl.defaultDistanceCallback)
-        return min(float(data.result.min_distance), 0.0)
+    def _penetration(self, q) -> float:
+        """Minus the penetration depth (<= 0) [m] of the robot at ``q``, which FCL found in collision.
+
+        FCL's EPA gives depths only to ~1e-4 m and not reproducibly (it depends
+        on earlier queries); the planar disc/box formula is exact and repeatable.
+        """
+        depth = signed_distance_to_obstacles(np.asarray(q, dtype=float)[:2], self.discs, self.boxes,
+                                             self.robot_radius)
+        return min(float(depth), 0.0)
 
     def nearest_obstacle_points(self, q, max_distance: float = math.inf):
         """Per obstacle within ``max_distance`` [m] of the robot: its nearest point and the distance.
@@ -248,8 +253,34 @@ class World:
                     d = fcl.distance(robot, obj, request, result)
                     if d < best:
                         best = d
-                out.append(best if best > 0 else self._signed_clearance())
+                out.append(best if best > 0 else self._penetration((x, y)))
         return np.array(out, dtype=float)
+
+    def planar_clearances(self, points) -> np.ndarray:
+        """The planar formula for :meth:`clearances`, numpy only; (M,) [m].
+
+        Equal to FCL's values up to rounding (free space: FCL's sphere-cylinder
+        and sphere-box distances are the same closed forms) and exactly equal
+        in collision; ``inf`` without obstacles. For averages over many states.
+        """
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        return signed_distance_to_obstacles(pts, self.discs, self.boxes, self.robot_radius)
+
+    def min_clearance(self, points, planar=None) -> float:
+        """``clearances(points).min()`` [m], computing FCL distances only where the minimum can be.
+
+        ``planar`` may pass :meth:`planar_clearances` of ``points``. The states
+        whose planar clearance is within a rounding pad of the least one are
+        measured with FCL; the result is bit for bit the FCL minimum.
+        ``inf`` for no points or no obstacles.
+        """
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        if not len(pts) or not self._objects:
+            return math.inf
+        planar = self.planar_clearances(pts) if planar is None else np.asarray(planar, dtype=float)
+        pad = AABB_PAD * (1.0 + np.abs(pts).max() + np.abs(self._aabbs).max())
+        near = pts[planar <= planar.min() + pad]  # usually one state
+        return min(self.clearance(q) for q in near.tolist())
 
     def states_valid(self, points) -> np.ndarray:
         """:meth:`is_valid` for each row of ``points`` (M, 2) [m]; (M,) bool.
@@ -334,17 +365,14 @@ class World:
     def _maybe_nearest(self, pts: np.ndarray) -> np.ndarray:
         """(M, K) bool: obstacle k may be the nearest to the robot at state m [m].
 
-        Its lower bound (distance to its AABB) is at most the least upper bound
-        (distance to any obstacle's centre, a point inside it), with padding.
+        The planar signed distance to each obstacle (the value FCL computes, up
+        to rounding) is within a padding of the least one: usually exactly one
+        obstacle per state is left for FCL.
         """
-        box = self._aabbs + self.robot_radius * np.array([1.0, 1.0, -1.0, -1.0])  # back to the obstacle AABB
-        x, y = pts[:, :1], pts[:, 1:]
-        dx = np.maximum(np.maximum(box[:, 0] - x, 0.0), x - box[:, 2])
-        dy = np.maximum(np.maximum(box[:, 1] - y, 0.0), y - box[:, 3])
-        lower = np.hypot(dx, dy)
-        upper = np.hypot(x - 0.5 * (box[:, 0] + box[:, 2]), y - 0.5 * (box[:, 1] + box[:, 3]))
-        pad = AABB_PAD * (1.0 + np.abs(pts).max(initial=0.0) + np.abs(box).max())
-        return lower <= upper.min(axis=1, keepdims=True) + pad
+        dist = np.concatenate([signed_distance_to_discs(pts, self.discs),
+                               signed_distance_to_boxes(pts, self.boxes)], axis=1)  # ``_objects`` order
+        pad = AABB_PAD * (1.0 + np.abs(pts).max(initial=0.0) + np.abs(self._aabbs).max())
+        return dist <= dist.min(axis=1, keepdims=True) + pad
 
     def _obstacle_aabbs(self) -> np.ndarray:
         """Per obstacle (in ``_objects`` order): its AABB grown by the robot radius and padded, (K, 4) [m].

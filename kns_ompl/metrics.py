@@ -500,11 +500,11 @@ def jerk(path, speed: float = NOMINAL_SPEED) -> float:
 # --------------------------------------------------------------------------
 
 
-def _risk_from_clearance(pts: np.ndarray, c: np.ndarray, risk_distance: float) -> float:
+def _risk_from_clearance(c: np.ndarray, weights: np.ndarray, risk_distance: float) -> float:
     if c.size == 0:
         return 0.0
     r = np.clip(1.0 - c / risk_distance, 0.0, 1.0)  # +inf clearance -> 0
-    return float(np.clip(_weighted_mean(r, _arc_weights(pts)), 0.0, 1.0))
+    return float(np.clip(_weighted_mean(r, weights), 0.0, 1.0))
 
 
 def _safety_from_min(cmin: float, safe_distance: float) -> float:
@@ -532,7 +532,7 @@ def collision_risk(
     """
     d = _positive(risk_distance, "risk_distance")
     pts, _, c = clearance_profile(path, clearance_fn, resolution)
-    return _risk_from_clearance(pts, c, d)
+    return _risk_from_clearance(c, _arc_weights(pts), d)
 
 
 def safety_score(
@@ -693,8 +693,15 @@ def path_measures(
     tolerance_deg: float = TURN_TOLERANCE_DEG,
     risk_distance: float = RISK_DISTANCE,
     safe_distance: float = SAFE_DISTANCE,
+    exact_min: Callable[[np.ndarray, np.ndarray], float] | None = None,
 ) -> dict:
     """All measures of one path, sampling clearance once.
+
+    ``exact_min(points, clearance) -> float``, optional, recomputes the
+    minimum clearance over the samples when ``clearance_fn`` is a fast
+    stand-in for a slower exact one (e.g. planar formulas for FCL): the mean
+    and the risk use ``clearance_fn``, the minimum, safety score and
+    ``valid`` use ``exact_min``.
 
     Returns
     -------
@@ -711,19 +718,24 @@ def path_measures(
     v = _positive(speed, "speed")
     dr = _positive(risk_distance, "risk_distance")
     ds = _positive(safe_distance, "safe_distance")
-    pts, _, c = clearance_profile(p, clearance_fn, resolution)
+    pts = sample_path(p, resolution)
+    c = _eval_clearance(pts, clearance_fn)
+    weights = _arc_weights(pts)
+    kappa = menger_curvatures(p)
     cmin = float(c.min()) if c.size else float("inf")
-    cmean = _weighted_mean(c, _arc_weights(pts)) if c.size else float("inf")
+    if exact_min is not None and c.size:
+        cmin = float(exact_min(pts, c))
+    cmean = _weighted_mean(c, weights) if c.size else float("inf")
     return {
         "length": path_length(p),
         "waypoints": waypoint_count(p),
         "turns": count_turns(p, tol),
-        "curvature": curvature(p),
-        "max_curvature": max_curvature(p),
+        "curvature": float(kappa.mean()) if kappa.size else 0.0,
+        "max_curvature": float(kappa.max()) if kappa.size else 0.0,
         "jerk": jerk(p, v),
         "min_clearance": cmin,
         "mean_clearance": cmean,
-        "collision_risk": _risk_from_clearance(pts, c, dr),
+        "collision_risk": _risk_from_clearance(c, weights, dr),
         "safety_score": _safety_from_min(cmin, ds),
         "valid": bool(c.size > 0 and cmin > 0.0),
     }

@@ -32,6 +32,8 @@ __all__ = [
     "path_to_array",
     "array_to_path",
     "goal_point",
+    "motion_check_states",
+    "check_path",
     "quiet_ompl",
     "seed_ompl",
     "as_waypoints",
@@ -186,6 +188,45 @@ def as_waypoints(waypoints, dim: int | None = None) -> np.ndarray:
     if bad.any():
         raise PathError(f"waypoint {int(np.argmax(bad))} has a non-finite coordinate")
     return arr
+
+
+def motion_check_states(space: ob.StateSpace, waypoints, count_factor: int | None = None) -> np.ndarray:
+    """The states ``PathGeometric.check()`` tests along ``waypoints``, as an (M, d) array.
+
+    OMPL's check tests the first state, then each motion with the
+    ``DiscreteMotionValidator``: its end state and the states at ``j / nd`` of
+    the way, ``j = 1 .. nd - 1``, where ``nd = factor * ceil(|q1 - q0| /
+    longest valid segment)``. The arithmetic here is OMPL's (Euclidean
+    ``distance``, ``interpolate`` as ``q0 + (q1 - q0) * t``), so the states are
+    bit for bit those OMPL passes to ``isValid``; the order differs (OMPL
+    bisects), which cannot change the verdict. ``count_factor`` defaults to the
+    space's valid segment count factor (OMPL's "strict" check uses 4 times it).
+    """
+    p = np.asarray(waypoints, dtype=float)
+    if len(p) < 2:
+        return p.copy()
+    factor = space.getValidSegmentCountFactor() if count_factor is None else int(count_factor)
+    q0, q1 = p[:-1], p[1:]
+    diff = q0 - q1
+    dist = np.sqrt(np.einsum("ij,ij->i", diff, diff))
+    nd = factor * np.ceil(dist / space.getLongestValidSegmentLength()).astype(np.int64)
+    counts = np.maximum(nd - 1, 0)
+    seg = np.repeat(np.arange(len(nd)), counts)
+    j = np.arange(len(seg)) - np.repeat(np.cumsum(counts) - counts, counts) + 1
+    t = j / nd[seg]
+    interior = q0[seg] + (q1[seg] - q0[seg]) * t[:, None]
+    return np.vstack([p[:1], q1, interior])
+
+
+def check_path(world: World, space: ob.StateSpace, waypoints, count_factor: int | None = None) -> bool:
+    """``PathGeometric.check()`` for a path checked by :class:`FclStateValidityChecker`, vectorised.
+
+    Tests exactly the states OMPL tests (:func:`motion_check_states`) with
+    :meth:`World.states_valid`, the checker's own rule, at once instead of one
+    Python callback per state. True for an empty path, as OMPL.
+    """
+    states = motion_check_states(space, waypoints, count_factor)
+    return bool(world.states_valid(states).all()) if len(states) else True
 
 
 def goal_point(pdef: ob.ProblemDefinition, dim: int = 2) -> np.ndarray | None:

@@ -29,8 +29,9 @@ def test_clearance_matches_analytic_everywhere(world, states):
     free = expected > 0
     assert free.sum() > 1500 and (~free).sum() > 200
     np.testing.assert_allclose(got[free], expected[free], atol=1e-9)
-    # penetration depth (signed distance) from FCL's EPA is approximate
-    np.testing.assert_allclose(got[~free], expected[~free], atol=1e-4)
+    # FCL decides the collision; the depth is the exact planar one (repeatable, unlike EPA)
+    np.testing.assert_allclose(got[~free], expected[~free], atol=1e-12)
+    np.testing.assert_array_equal(world.clearances(states[::-1])[::-1], got)
 
 
 def test_validity_matches_analytic(world, states):
@@ -83,3 +84,12 @@ def test_nearest_obstacle_points(world):
     assert len(pts) == 1
     np.testing.assert_allclose(pts[0], [2.0, 4.0], atol=1e-9)
     assert dist[0] == pytest.approx(1.1)
+
+
+def test_min_clearance_equals_fcl_minimum(world, states):
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        pts = states[rng.choice(len(states), size=int(rng.integers(1, 60)), replace=False)]
+        assert world.min_clearance(pts) == world.clearances(pts).min()
+    np.testing.assert_allclose(world.planar_clearances(states), world.clearances(states), rtol=0, atol=1e-12)
+    assert world.min_clearance(np.zeros((0, 2))) == np.inf

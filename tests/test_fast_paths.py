@@ -27,6 +27,7 @@ import numpy as np
 import pytest
 
 from kns_ompl.collision import World
+from kns_ompl.geometry import signed_distance_to_obstacles
 from kns_ompl.postprocess._kns_kernel import RULES, _kns_mask_jit, _kns_mask_numpy, kns_mask
 from kns_ompl.scenario import load_scenario
 
@@ -180,16 +181,13 @@ def test_world_queries_equal_fcl_manager(name):
     assert collide.sum() > 100 and (~collide).sum() > 100
     np.testing.assert_array_equal([world.in_collision(q) for q in pts], collide)
     np.testing.assert_array_equal(world.states_valid(pts), [world.is_valid(q) for q in pts])
-    # clearance: bit for bit where free; penetration depth from EPA is approximate (and run to run).
-    # FCL's EPA aborts the process for a point robot just inside a box corner (before and after the
-    # fast paths alike), so those states are left out for the point robot.
-    if world.robot_radius == 0:
-        pts = pts[~at_corner]
-    ref = np.array([manager_clearance(world, q) for q in pts])
+    # clearance: bit for bit with FCL's manager where free; in collision, minus the exact planar depth
+    # (FCL's EPA is approximate, not repeatable, and aborts for a point robot inside a box corner)
+    ref = np.array([manager_clearance(world, q) if not c else 0.0 for q, c in zip(pts, collide)])
+    depth = signed_distance_to_obstacles(pts, world.discs, world.boxes, world.robot_radius)
     for got in (world.clearances(pts), np.array([world.clearance(q) for q in pts])):
-        free = ref > 0
-        np.testing.assert_array_equal(got[free], ref[free])
-        np.testing.assert_allclose(got[~free], ref[~free], atol=1e-4)
+        np.testing.assert_array_equal(got[~collide], ref[~collide])
+        np.testing.assert_allclose(got[collide], np.minimum(depth[collide], 0.0), rtol=0, atol=1e-12)
 
 
 def test_path_valid_equals_segment_by_segment():

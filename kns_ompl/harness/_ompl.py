@@ -23,7 +23,7 @@ import numpy as np
 from ompl import base as ob
 from ompl import util as ou
 
-from ..ompl_adapter import OmplProblem, path_to_array
+from ..ompl_adapter import OmplProblem, check_path, path_to_array
 
 __all__ = ["CRASH", "status_names", "process_memory", "MemoryWatchdog", "plan_run", "planner_settings",
            "setup_text", "messages_to"]
@@ -160,23 +160,21 @@ def plan_run(problem: OmplProblem, planner: ob.Planner, time_limit: float, memor
         return props, None, error
     pdef = setup.getProblemDefinition()
     path = setup.getSolutionPath()
-    space = problem.space
+    waypoints = path_to_array(path, si.getStateDimension())
+    space, world = problem.space, problem.world
+    # check() and clearance() on the array: the same states and values as OMPL's per-state callbacks
     props.update({
         "approximate solution BOOLEAN": pdef.hasApproximateSolution(),
         "solution difference REAL": pdef.getSolutionDifference(),
         "solution length REAL": path.length(),
         "solution smoothness REAL": path.smoothness(),
-        "solution clearance REAL": path.clearance(),
+        "solution clearance REAL": world.min_clearance(waypoints),
         "solution segments INTEGER": path.getStateCount() - 1,
-        "correct solution BOOLEAN": path.check(),
+        "correct solution BOOLEAN": check_path(world, space, waypoints),
+        "correct solution strict BOOLEAN": check_path(world, space, waypoints,
+                                                      4 * space.getValidSegmentCountFactor()),
     })
-    factor = space.getValidSegmentCountFactor()
-    space.setValidSegmentCountFactor(factor * 4)
-    try:
-        props["correct solution strict BOOLEAN"] = path.check()
-    finally:
-        space.setValidSegmentCountFactor(factor)
-    return props, path_to_array(path, si.getStateDimension()), None
+    return props, waypoints, None
 
 
 def _declared(text: str, header: str) -> dict[str, str]:

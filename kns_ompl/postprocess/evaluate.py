@@ -26,10 +26,13 @@ def evaluate(path, world: World) -> dict:
     -------
     dict
         :func:`kns_ompl.metrics.path_measures` with clearance sampled at
-        ``world.resolution`` (``length`` [m], ``waypoints``, ``turns``,
-        ``curvature`` [1/m], ``max_curvature`` [1/m], ``jerk`` [m/s^3],
-        ``min_clearance`` [m], ``mean_clearance`` [m], ``collision_risk``,
-        ``safety_score``), where ``valid`` is the world's motion check
+        ``world.resolution``: the minimum clearance (and so the safety score)
+        is FCL's, the mean clearance and the collision risk average the
+        planar formula (FCL's value up to rounding, see
+        :meth:`World.planar_clearances`). Keys: ``length`` [m], ``waypoints``,
+        ``turns``, ``curvature`` [1/m], ``max_curvature`` [1/m], ``jerk``
+        [m/s^3], ``min_clearance`` [m], ``mean_clearance`` [m],
+        ``collision_risk``, ``safety_score``, and ``valid``: the world's motion check
         (:meth:`World.path_valid`: every state at ``world.resolution`` along
         every segment inside the bounds and collision-free). An empty path is
         not valid.
@@ -39,6 +42,6 @@ def evaluate(path, world: World) -> dict:
     PathError
         Wrong shape or a NaN/infinite coordinate.
     """
-    measures = path_measures(path, world.clearances, world.resolution)
+    measures = path_measures(path, world.planar_clearances, world.resolution, exact_min=world.min_clearance)
     measures["valid"] = bool(measures["waypoints"] > 0 and world.path_valid(path))
     return measures
