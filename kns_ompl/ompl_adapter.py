@@ -34,6 +34,7 @@ __all__ = [
     "goal_point",
     "motion_check_states",
     "check_path",
+    "mean_state_clearance",
     "quiet_ompl",
     "seed_ompl",
     "as_waypoints",
@@ -209,7 +210,10 @@ def motion_check_states(space: ob.StateSpace, waypoints, count_factor: int | Non
     q0, q1 = p[:-1], p[1:]
     diff = q0 - q1
     dist = np.sqrt(np.einsum("ij,ij->i", diff, diff))
-    nd = factor * np.ceil(dist / space.getLongestValidSegmentLength()).astype(np.int64)
+    longest = space.getLongestValidSegmentLength()
+    if not longest > 0:  # before the space's setup(): the value setup() will compute
+        longest = space.getMaximumExtent() * space.getLongestValidSegmentFraction()
+    nd = factor * np.ceil(dist / longest).astype(np.int64)
     counts = np.maximum(nd - 1, 0)
     seg = np.repeat(np.arange(len(nd)), counts)
     j = np.arange(len(seg)) - np.repeat(np.cumsum(counts) - counts, counts) + 1
@@ -227,6 +231,20 @@ def check_path(world: World, space: ob.StateSpace, waypoints, count_factor: int 
     """
     states = motion_check_states(space, waypoints, count_factor)
     return bool(world.states_valid(states).all()) if len(states) else True
+
+
+def mean_state_clearance(world: World, waypoints) -> float:
+    """``PathGeometric.clearance()`` on an array: the MEAN checker clearance over the states [m].
+
+    OMPL averages (it does not take the minimum); the sum runs in OMPL's order
+    so the value is bit for bit OMPL's. ``inf`` for an empty path, as OMPL.
+    """
+    if not len(waypoints):
+        return float("inf")
+    total = 0.0
+    for value in world.clearances(waypoints).tolist():
+        total += value
+    return total / len(waypoints)
 
 
 def goal_point(pdef: ob.ProblemDefinition, dim: int = 2) -> np.ndarray | None:

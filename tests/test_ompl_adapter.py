@@ -72,3 +72,31 @@ def test_seed_makes_sampling_planners_repeatable():
         problem.setup.solve(1.0)
         lengths.append(problem.setup.getSolutionPath().length())
     assert lengths[0] == lengths[1]
+
+
+@pytest.mark.parametrize("name", ["SE07", "SE11"])
+def test_check_path_equals_ompl_check(name):
+    from kns_ompl.ompl_adapter import check_path, mean_state_clearance
+
+    problem = make_problem(load_scenario(name))
+    space, rng = problem.space, np.random.default_rng(4)
+    lo, hi = problem.scenario.bounds
+    verdicts = set()
+    for k in range(150):
+        pts = rng.uniform(lo, hi, (int(rng.integers(2, 7)), 2))
+        if k % 2:  # grazing a grown disc within a millimetre
+            x, y, r = problem.scenario.discs[rng.integers(len(problem.scenario.discs))]
+            a = rng.uniform(0, 2 * np.pi)
+            touch = np.array([x, y]) + (r + 0.5 + rng.normal(scale=1e-3)) * np.array([np.cos(a), np.sin(a)])
+            pts = np.array([touch - 3 * np.array([-np.sin(a), np.cos(a)]), touch + 3 * np.array([-np.sin(a), np.cos(a)])])
+        path = array_to_path(problem.si, pts)
+        factor = space.getValidSegmentCountFactor()
+        assert check_path(problem.world, space, pts) == path.check()
+        space.setValidSegmentCountFactor(4 * factor)
+        strict = path.check()
+        space.setValidSegmentCountFactor(factor)
+        assert check_path(problem.world, space, pts, 4 * factor) == strict
+        assert problem.world.min_clearance(pts) == problem.world.clearances(pts).min()
+        assert mean_state_clearance(problem.world, pts) == path.clearance()  # OMPL averages
+        verdicts.add(strict)
+    assert verdicts == {True, False}

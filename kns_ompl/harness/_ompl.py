@@ -23,7 +23,7 @@ import numpy as np
 from ompl import base as ob
 from ompl import util as ou
 
-from ..ompl_adapter import OmplProblem, check_path, path_to_array
+from ..ompl_adapter import OmplProblem, check_path, mean_state_clearance, path_to_array
 
 __all__ = ["CRASH", "status_names", "process_memory", "MemoryWatchdog", "plan_run", "planner_settings",
            "setup_text", "messages_to"]
@@ -168,7 +168,7 @@ def plan_run(problem: OmplProblem, planner: ob.Planner, time_limit: float, memor
         "solution difference REAL": pdef.getSolutionDifference(),
         "solution length REAL": path.length(),
         "solution smoothness REAL": path.smoothness(),
-        "solution clearance REAL": world.min_clearance(waypoints),
+        "solution clearance REAL": mean_state_clearance(world, waypoints),
         "solution segments INTEGER": path.getStateCount() - 1,
         "correct solution BOOLEAN": check_path(world, space, waypoints),
         "correct solution strict BOOLEAN": check_path(world, space, waypoints,

@@ -34,7 +34,7 @@ BASE_PROPERTIES = {
     "solution difference REAL": "distance of an approximate path's end to the goal [m]",
     "solution length REAL": "raw path length (PathGeometric.length) [m]",
     "solution smoothness REAL": "PathGeometric.smoothness of the raw path",
-    "solution clearance REAL": "PathGeometric.clearance: least clearance of the raw path's states [m]",
+    "solution clearance REAL": "PathGeometric.clearance: mean clearance of the raw path's states [m]",
     "solution segments INTEGER": "raw path states - 1",
     "correct solution BOOLEAN": "PathGeometric.check of the raw path",
     "correct solution strict BOOLEAN": "PathGeometric.check with 4x the valid segment count factor",
