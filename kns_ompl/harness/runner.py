@@ -240,6 +240,9 @@ def _prepare_worker(console) -> None:
     prepare_process(console)
 
 
+IN_FLIGHT_PER_JOB = 2  # tasks queued per worker process
+
+
 class LocalExecutor:
     """Run tasks on this machine: in this process (``jobs=1``) or in ``jobs`` worker processes.
 
@@ -256,7 +259,9 @@ class LocalExecutor:
     Notes
     -----
     Workers start from a fork server that has imported the harness, so they start
-    fast and share no state with this process. At most ``jobs`` tasks are in flight.
+    fast and share no state with this process. At most ``IN_FLIGHT_PER_JOB * jobs``
+    tasks are in flight, so a worker finds its next task queued while this process
+    records the last result.
     When a worker dies (a crash inside OMPL), the tasks in flight are retried one at a
     time; a task whose worker dies again is reported by :func:`crashed_run`.
     """
@@ -327,7 +332,7 @@ class LocalExecutor:
             while retry and not inflight:  # a suspect runs alone, so a second death is its own
                 task = retry.popleft()
                 inflight[self._pool.submit(self.run, task)] = task
-            while not retry and queue and len(inflight) < self.jobs:
+            while not retry and queue and len(inflight) < IN_FLIGHT_PER_JOB * self.jobs:
                 task = queue.popleft()
                 inflight[self._pool.submit(self.run, task)] = task
             done, _ = wait(inflight, return_when=FIRST_COMPLETED)
