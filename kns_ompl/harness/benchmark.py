@@ -190,13 +190,26 @@ def run_benchmark(config: BenchmarkConfig, out_dir, jobs: int = 1, resume: bool 
     Interrupting (Ctrl-C) stops the workers and leaves every finished run committed;
     run again with ``resume=True`` to finish.
     """
-    from ._ompl import messages_to, status_names
+    from ._ompl import messages_to
 
     t0 = time.perf_counter()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    with messages_to(out / CONSOLE_FILE):
-        plans = plan_experiments(config)
+    executor = executor or LocalExecutor(jobs, console=out / CONSOLE_FILE)
+    with executor:
+        if hasattr(executor, "start"):
+            executor.start()  # workers get ready while the experiments are prepared
+        with messages_to(out / CONSOLE_FILE):
+            plans = plan_experiments(config)
+        summary = _run_plans(config, plans, out, resume, executor, progress)
+    summary.seconds = time.perf_counter() - t0
+    return summary
+
+
+def _run_plans(config: BenchmarkConfig, plans: list, out: Path, resume: bool, executor, progress) -> BenchmarkSummary:
+    """Resume bookkeeping, then run the pending tasks on ``executor``, committing each run."""
+    from ._ompl import status_names
+
     summary = BenchmarkSummary(out / DB_FILE, [], 0, 0, {}, 0.0)
     with BenchmarkDB(out / DB_FILE, enums={"status": status_names()}) as db:
         resumed = set()
@@ -214,9 +227,8 @@ def run_benchmark(config: BenchmarkConfig, out_dir, jobs: int = 1, resume: bool 
         by_key = {(plan.name, label): (plan, rec) for plan in plans for label, rec in plan.planners.items()}
         totals = {spec.label: len(config.scenarios) * config.runs for spec in config.planners}
         done = {label: sum(1 for plan in plans for (lab, _) in plan.done if lab == label) for label in totals}
-        executor = executor or LocalExecutor(jobs, console=out / CONSOLE_FILE)
         logs = {}
-        with Progress(totals, done, enabled=progress) as bar, executor:
+        with Progress(totals, done, enabled=progress) as bar:
             for plan in plans:
                 if plan.complete and plan.record.id is not None:
                     logs[plan.name] = _log(db, plan, out)
@@ -237,7 +249,6 @@ def run_benchmark(config: BenchmarkConfig, out_dir, jobs: int = 1, resume: bool 
             summary.experiments.append({"name": plan.name, "id": plan.record.id, "runs": len(plan.tasks),
                                         "done": len(plan.done), "resumed": plan.name in resumed,
                                         "log": logs.get(plan.name)})
-    summary.seconds = time.perf_counter() - t0
     return summary
 
 

@@ -234,6 +234,10 @@ def release_process() -> None:
     _MESSAGES.close()
 
 
+def _ready() -> None:
+    """No-op task: makes the pool start a worker (see :meth:`LocalExecutor.start`)."""
+
+
 def _prepare_worker(console) -> None:
     """Pool initializer: Ctrl-C is the main process's to handle (it stops the workers); then prepare."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -281,6 +285,13 @@ class LocalExecutor:
     def __exit__(self, kind, value, tb) -> None:
         self.close(force=kind is not None)
 
+    def start(self) -> None:
+        """Start the worker processes now (optional), so they get ready while the caller prepares tasks."""
+        if self.jobs > 1 and self._pool is None:
+            self._pool = self._new_pool()
+            for _ in range(self.jobs):
+                self._pool.submit(_ready)
+
     def results(self, tasks: Iterable[Task]) -> Iterator[tuple[Task, dict]]:
         """Run ``tasks``; yields ``(task, result of run_task)`` as each finishes."""
         if self.jobs == 1:
@@ -327,7 +338,7 @@ class LocalExecutor:
         retry: collections.deque = collections.deque()
         attempts: dict = {}
         inflight: dict = {}
-        self._pool = self._new_pool()
+        self._pool = self._pool or self._new_pool()
         while queue or retry or inflight:
             while retry and not inflight:  # a suspect runs alone, so a second death is its own
                 task = retry.popleft()
