@@ -262,8 +262,10 @@ class LocalExecutor:
 
     Notes
     -----
-    Workers start from a fork server that has imported the harness, so they start
-    fast and share no state with this process. At most ``IN_FLIGHT_PER_JOB * jobs``
+    Workers are forked from this process once it has loaded the compiled kernels, so
+    they start at once (elsewhere they are spawned); each builds its own OMPL objects
+    per task. The pool starts with :meth:`start`, or with the first
+    :meth:`results`. At most ``IN_FLIGHT_PER_JOB * jobs``
     tasks are in flight, so a worker finds its next task queued while this process
     records the last result.
     When a worker dies (a crash inside OMPL), the tasks in flight are retried one at a
@@ -317,10 +319,12 @@ class LocalExecutor:
 
     # -- process pool ---------------------------------------------------------------------
     def _new_pool(self) -> ProcessPoolExecutor:
-        try:
-            ctx = multiprocessing.get_context("forkserver")
-            ctx.set_forkserver_preload(["kns_ompl.harness.runner"])
-        except ValueError:  # no fork server on this platform
+        from .. import postprocess
+
+        if "fork" in multiprocessing.get_all_start_methods():
+            postprocess.warm_up()  # once here; the forked workers inherit the loaded kernels
+            ctx = multiprocessing.get_context("fork")
+        else:  # pragma: no cover - platforms without fork
             ctx = multiprocessing.get_context("spawn")
         return ProcessPoolExecutor(max_workers=self.jobs, mp_context=ctx, initializer=_prepare_worker,
                                    initargs=(self.console,))
