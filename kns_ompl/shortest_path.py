@@ -69,25 +69,26 @@ def _point(p, name: str) -> np.ndarray:
     return a
 
 
-def _discs(discs) -> np.ndarray:
-    a = np.asarray(discs if discs is not None else (), dtype=float)
+def _rows(values, width: int, what: str) -> np.ndarray:
+    """A finite (K, width) float array from ``values`` (None or empty -> (0, width))."""
+    a = np.asarray(values if values is not None else (), dtype=float)
     if a.size == 0:
-        return np.zeros((0, 3))
+        return np.zeros((0, width))
     a = np.atleast_2d(a)
-    if a.ndim != 2 or a.shape[1] != 3 or not np.all(np.isfinite(a)):
-        raise ValueError(f"discs must be a finite (K, 3) array of (x, y, radius), got shape {a.shape}")
+    if a.ndim != 2 or a.shape[1] != width or not np.all(np.isfinite(a)):
+        raise ValueError(f"{what}, got shape {a.shape}")
+    return a
+
+
+def _discs(discs) -> np.ndarray:
+    a = _rows(discs, 3, "discs must be a finite (K, 3) array of (x, y, radius)")
     if np.any(a[:, 2] < 0):
         raise ValueError("disc radii must be >= 0")
     return a
 
 
 def _boxes(boxes) -> np.ndarray:
-    a = np.asarray(boxes if boxes is not None else (), dtype=float)
-    if a.size == 0:
-        return np.zeros((0, 4))
-    a = np.atleast_2d(a)
-    if a.ndim != 2 or a.shape[1] != 4 or not np.all(np.isfinite(a)):
-        raise ValueError(f"boxes must be a finite (B, 4) array of (xmin, ymin, xmax, ymax), got shape {a.shape}")
+    a = _rows(boxes, 4, "boxes must be a finite (B, 4) array of (xmin, ymin, xmax, ymax)")
     if np.any(a[:, 2] < a[:, 0]) or np.any(a[:, 3] < a[:, 1]):
         raise ValueError("boxes need xmin <= xmax and ymin <= ymax")
     return a
