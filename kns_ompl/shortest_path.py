@@ -69,6 +69,15 @@ def _point(p, name: str) -> np.ndarray:
     return a
 
 
+def _scene(start, goal, discs, boxes, bounds, robot_radius, clearance):
+    """Validated inputs of both solvers: start, goal, discs, boxes, bounds and the inflation [m]."""
+    inflate = float(robot_radius) + float(clearance)
+    if not math.isfinite(inflate) or robot_radius < 0 or inflate < 0:
+        raise ValueError("robot_radius must be >= 0 and robot_radius + clearance >= 0")
+    return (_point(start, "start"), _point(goal, "goal"), _discs(discs), _boxes(boxes), _bounds(bounds),
+            inflate)
+
+
 def _rows(values, width: int, what: str) -> np.ndarray:
     """A finite (K, width) float array from ``values`` (None or empty -> (0, width))."""
     a = np.asarray(values if values is not None else (), dtype=float)
@@ -378,14 +387,7 @@ def shortest_path(start, goal, discs, boxes=(), robot_radius: float = 0.0, bound
     circle.  Dijkstra gives the length.  Touching an obstacle boundary is
     allowed (tolerance ``1e-9`` relative to the scene size).
     """
-    s = _point(start, "start")
-    g = _point(goal, "goal")
-    dd = _discs(discs)
-    bb = _boxes(boxes)
-    bd = _bounds(bounds)
-    inflate = float(robot_radius) + float(clearance)
-    if not math.isfinite(inflate) or robot_radius < 0 or inflate < 0:
-        raise ValueError("robot_radius must be >= 0 and robot_radius + clearance >= 0")
+    s, g, dd, bb, bd, inflate = _scene(start, goal, discs, boxes, bounds, robot_radius, clearance)
     if not arc_resolution > 0:
         raise ValueError("arc_resolution must be > 0")
 
@@ -595,12 +597,7 @@ def grid_shortest_length(start, goal, discs, boxes=(), robot_radius: float = 0.0
     graze an obstacle by a small fraction of a cell, which biases slightly
     *below*).
     """
-    s = _point(start, "start")
-    g = _point(goal, "goal")
-    dd = _discs(discs)
-    bb = _boxes(boxes)
-    bd = _bounds(bounds)
-    inflate = float(robot_radius) + float(clearance)
+    s, g, dd, bb, bd, inflate = _scene(start, goal, discs, boxes, bounds, robot_radius, clearance)
     if not cell > 0:
         raise ValueError("cell must be > 0")
     world = _World(dd, bb, inflate, bd, 0.0)
