@@ -4,7 +4,9 @@
   :class:`~kns_ompl.collision.World`, with a real (FCL) clearance.
 - :func:`make_problem`: scenario -> ``og.SimpleSetup`` with bounds, checker,
   motion-checking resolution, start and goal.
-- Conversions between states / ``PathGeometric`` and numpy arrays.
+- Conversions between states / ``PathGeometric`` and numpy arrays: R^n arrays
+  (:func:`path_to_array`, :func:`array_to_path`) and, for any state space,
+  the per-space coordinate rule (:func:`space_layout`, :func:`states_to_array`).
 - :func:`goal_point`: the goal state of a problem definition, for planners that
   steer towards a point.
 """
@@ -19,7 +21,7 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from .collision import World
-from .errors import PathError
+from .errors import ConfigError, PathError
 from .scenario import Scenario
 
 __all__ = [
@@ -39,6 +41,12 @@ __all__ = [
     "seed_ompl",
     "as_waypoints",
     "ompl_version",
+    "SpaceLayout",
+    "space_layout",
+    "states_to_array",
+    "path_states",
+    "states_to_path",
+    "COORDS",
 ]
 
 
@@ -189,6 +197,115 @@ def as_waypoints(waypoints, dim: int | None = None) -> np.ndarray:
     if bad.any():
         raise PathError(f"waypoint {int(np.argmax(bad))} has a non-finite coordinate")
     return arr
+
+
+#: Coordinate views of a state (:func:`states_to_array`): ``position`` (the
+#: real-vector components) or ``reals`` (every real value of the state).
+COORDS = ("position", "reals")
+
+#: Real values per state of the leaf spaces whose layout is known (beyond R^n).
+_LEAF_REALS = {"SO2StateSpace": 1, "SO3StateSpace": 4, "TimeStateSpace": 1}
+
+
+@dataclasses.dataclass(frozen=True)
+class SpaceLayout:
+    """Where a state space keeps its real values, and which of them are the position.
+
+    Attributes
+    ----------
+    type_name : str
+        The space's class, e.g. ``"SE3StateSpace"``.
+    reals : int
+        Number of real values of a state, in ``getValueAddressAtIndex`` order
+        (SE(3): x, y, z, qx, qy, qz, qw).
+    position : tuple of int
+        Indices (into the reals) of the position part: every component of
+        every ``RealVectorStateSpace`` in the space (x, y for SE(2), Dubins
+        and Reeds-Shepp; x, y, z for SE(3); all of R^n). A space with no
+        real-vector component (SO(2), SO(3) alone) uses all its reals.
+    euclidean : bool
+        True for a ``RealVectorStateSpace``: the reals are the whole state
+        and its metric is Euclidean on them.
+    """
+
+    type_name: str
+    reals: int
+    position: tuple
+    euclidean: bool
+
+    def columns(self, coords: str) -> tuple:
+        """Indices of the reals shown by the coordinate view ``coords`` (:data:`COORDS`)."""
+        if coords not in COORDS:
+            raise ConfigError(f"coords {coords!r} is not one of {', '.join(COORDS)}")
+        return self.position if coords == "position" else tuple(range(self.reals))
+
+
+def space_layout(space: ob.StateSpace) -> SpaceLayout:
+    """The :class:`SpaceLayout` of ``space`` (R^n, SO(2), SO(3), time, and compounds of them).
+
+    Raises
+    ------
+    PathError
+        For a space with a component whose real values are not known (e.g.
+        ``DiscreteStateSpace``, a user-defined space) or with no real value at
+        all, naming the space type.
+    """
+    reals, position = _layout(space, 0)
+    type_name = type(space).__name__
+    if reals == 0:
+        raise PathError(f"state space {type_name} ({space.getName()}): it has no real coordinates, "
+                        "so paths on it cannot be post-processed")
+    return SpaceLayout(type_name, reals, tuple(position) or tuple(range(reals)),
+                       isinstance(space, ob.RealVectorStateSpace))
+
+
+def _layout(space, offset: int) -> tuple[int, list]:
+    """(real values, position indices shifted by ``offset``) of ``space``, recursively."""
+    if isinstance(space, ob.RealVectorStateSpace):
+        n = int(space.getDimension())
+        return n, list(range(offset, offset + n))
+    if space.isCompound():
+        total, position = 0, []
+        for i in range(space.getSubspaceCount()):
+            n, pos = _layout(space.getSubspace(i), offset + total)
+            total += n
+            position += pos
+        return total, position
+    name = type(space).__name__
+    if name not in _LEAF_REALS:
+        raise PathError(f"state space {name} ({space.getName()}) is not supported by the post-processors: "
+                        "supported are RealVector, SO2, SO3, Time and compound spaces of them "
+                        "(SE2, SE3, Dubins, Reeds-Shepp)")
+    return _LEAF_REALS[name], []
+
+
+def states_to_array(space: ob.StateSpace, states, columns) -> np.ndarray:
+    """The real values ``columns`` of each state as an (N, len(columns)) float array (a copy).
+
+    Generic access through ``getValueAddressAtIndex`` (``copyToReals`` cannot
+    fill a Python list), so it works for any space :func:`space_layout` accepts.
+    """
+    value = space.getValueAddressAtIndex
+    out = np.empty((len(states), len(columns)), dtype=float)
+    for i, state in enumerate(states):
+        out[i] = [value(state, j) for j in columns]
+    return out
+
+
+def path_states(path, si: ob.SpaceInformation) -> list:
+    """Owned copies (``si.cloneState``) of the states of a ``PathGeometric``, or of a ``PathControl``'s.
+
+    A control path gives its states only (``asGeometric()``: the controls and
+    their durations are dropped).
+    """
+    if hasattr(path, "asGeometric"):
+        path = path.asGeometric()
+    return [si.cloneState(s) for s in path.getStates()]
+
+
+def states_to_path(si: ob.SpaceInformation, states) -> og.PathGeometric:
+    """A new ``PathGeometric`` on ``si`` holding copies of ``states``."""
+    return og.PathGeometric(si, list(states))
 
 
 def motion_check_states(space: ob.StateSpace, waypoints, count_factor: int | None = None) -> np.ndarray:

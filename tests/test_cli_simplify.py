@@ -25,7 +25,7 @@ def test_simplify_json_rows(run_cli):
     assert round(raw["length"], 2) == 40.82 and raw["valid"] is True and raw["waypoints"] == 64
     assert round(rdp["length"], 2) == 39.94  # Table 7's RDP column for SE01
     assert kns["length"] < raw["length"] and ompl_max["length"] < kns["length"]
-    assert kns["params"] == {"threshold": 30.0, "rule": "pseudocode"}
+    assert kns["params"] == {"threshold": 30.0, "rule": "pseudocode", "coords": "position"}
 
 
 def test_simplify_text_table_plot_and_post_grammar(run_cli, tmp_path):

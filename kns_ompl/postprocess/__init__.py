@@ -7,10 +7,15 @@ Array interface (plain functions; the caller's array is never modified)::
     short = postprocess.apply("kns", path, checker, threshold=30)      # new (M, d) ndarray
     name, params = postprocess.parse_spec("rdp:epsilon=1.0")
 
-``PathGeometric`` interface (a new path by default; ``in_place=True``
-overwrites and returns the given path, as OMPL's ``PathSimplifier`` does)::
+``PathGeometric`` interface, any state space (R^n, SE(2), SE(3), Dubins,
+compound ...; a new path by default; ``in_place=True`` overwrites and returns
+the given path, as OMPL's ``PathSimplifier`` does)::
 
-    out = postprocess.process_path(path_geometric, "kns-safe", checker, passes=0)
+    out = postprocess.process_path(path_geometric, "kns-safe", PathChecker(None, si), passes=0)
+
+Post-processors themselves work on a :class:`StatePath` (OMPL states, their
+``SpaceInformation`` and coordinate views) and return kept indices or a new
+``StatePath`` (:mod:`._path`, :mod:`._registry`).
 
 Into an OMPL pipeline (:mod:`.pipeline`): :func:`postprocess_solution` (like
 ``SimpleSetup.simplifySolution``), :class:`PostProcessedPlanner` and
@@ -32,18 +37,20 @@ import numpy as np
 
 from ..errors import ConfigError
 from ._checker import PathChecker
+from ._path import ArrayPath, StatePath, as_selection, run_on_array
 from ._registry import ENTRY_POINT_GROUP, Param, PostProcessor, get, names, register
 
 __all__ = [
     "PathChecker", "Param", "PostProcessor", "register", "get", "names", "apply", "parse_spec",
     "parse_spec_list", "format_spec", "process_path", "warm_up", "ENTRY_POINT_GROUP",
-    "postprocess_solution", "PostProcessedPlanner", "wrapped_allocator",
+    "postprocess_solution", "PostProcessedPlanner", "wrapped_allocator", "StatePath", "ArrayPath",
+    "process_states",
 ]
 
 
-@register("none", description="the raw path, unchanged (a copy)")
+@register("none", description="the raw path, unchanged (a copy)", interface="path")
 def _identity(path, checker=None):
-    return np.array(path, dtype=float, copy=True)
+    return np.arange(len(path))
 
 
 # Built-in entries, registered on import, in this order after "none".
@@ -123,47 +130,84 @@ def format_spec(name: str, params: dict | None = None) -> str:
     return name + (":" + ",".join(f"{k}={text(v)}" for k, v in params.items()) if params else "")
 
 
-def apply(name: str, path, checker: PathChecker | None = None, **params) -> np.ndarray:
-    """Run post-processor ``name`` on an (N, d) waypoint array; returns a new (M, d) array.
-
-    ``name`` may carry parameters (``"rdp:epsilon=0.5"``); keyword ``params``
-    override them. ``path`` is validated first (:class:`PathError` for a
-    wrong shape or a NaN/infinite coordinate) and never modified.
-    """
-    from ..ompl_adapter import as_waypoints
-
+def _resolve(name: str, params: dict):
     if ":" in str(name):
         name, spec_params = parse_spec(name)
         params = {**spec_params, **params}
     pp = get(name)
-    values = pp.resolve(params)
+    return pp, pp.resolve(params)
+
+
+def apply(name: str, path, checker: PathChecker | None = None, **params) -> np.ndarray:
+    """Run post-processor ``name`` on an (N, d) waypoint array of R^d; returns a new (M, d) array.
+
+    The array form is for R^n paths (and speed): ``kns`` and ``rdp`` run
+    their kernels on the array and gather the kept rows, with no OMPL state
+    allocated. Any other space: :func:`process_path`. ``name`` may carry
+    parameters (``"rdp:epsilon=0.5"``); keyword ``params`` override them.
+    ``path`` is validated first (:class:`PathError` for a wrong shape or a
+    NaN/infinite coordinate) and never modified.
+    """
+    from ..ompl_adapter import as_waypoints
+
+    pp, values = _resolve(name, params)
     arr = as_waypoints(path)
     if pp.needs_checker and checker is None:
         raise ConfigError(f"post-processor {pp.name} needs a PathChecker (collision world / OMPL problem)")
-    out = pp.fn(np.array(arr, dtype=float, copy=True), checker, **values)
-    return np.array(as_waypoints(out, arr.shape[1] or None), dtype=float)
+    if pp.interface == "array":
+        out = pp.fn(np.array(arr, dtype=float, copy=True), checker, **values)
+        return np.array(as_waypoints(out, arr.shape[1] or None), dtype=float)
+    return run_on_array(pp.fn, arr, checker, pp.name, **values)
+
+
+def process_states(path: StatePath, name: str, checker: PathChecker | None = None, **params) -> StatePath:
+    """Run post-processor ``name`` on a :class:`StatePath`; returns a new ``StatePath``.
+
+    An index selection comes back as the original state objects; paths of 0,
+    1 or 2 states are handed to the post-processor like any other. An
+    ``"array"``-interface entry runs only on an R^n space.
+    """
+    pp, values = _resolve(name, params)
+    path.validate()
+    checker = checker if checker is not None else PathChecker(None, path.si)
+    if pp.interface == "array":
+        if not path.layout.euclidean:
+            raise ConfigError(f"post-processor {pp.name} works on (N, d) arrays only (R^n paths); "
+                              f"the path's state space is {path.layout.type_name}")
+        from ..ompl_adapter import array_to_path
+
+        out = apply(pp.name, path.coords("reals"), checker, **values)
+        return StatePath.from_geometric(array_to_path(path.si, out), path.si)
+    result = pp.fn(path, checker, **values)
+    keep = as_selection(result, len(path), pp.name)
+    return path.select(keep) if keep is not None else result
 
 
 def process_path(path, name: str, checker: PathChecker, in_place: bool = False, **params):
-    """Run post-processor ``name`` on an ``ompl.geometric.PathGeometric``.
+    """Run post-processor ``name`` on an ``og.PathGeometric`` of any supported state space.
 
     ``checker`` must carry the path's ``SpaceInformation`` (e.g.
     ``PathChecker.from_problem(problem)`` or ``PathChecker.from_setup(ss)``);
     the bindings do not expose it from the path. Returns a new
     ``PathGeometric``; with ``in_place=True`` the given path is overwritten
-    and returned.
+    and returned. States the post-processor keeps are copies of the input's
+    states (bit for bit). An ``oc.PathControl`` is taken through
+    ``asGeometric()`` (its states; controls and durations are dropped) and
+    gives a new ``PathGeometric`` (``in_place`` is refused). On any error the
+    input path is left untouched.
     """
-    from ..ompl_adapter import array_to_path, path_to_array
-
     if checker is None or checker.si is None:
         raise ConfigError("process_path needs a PathChecker carrying the path's SpaceInformation")
+    if in_place and hasattr(path, "asGeometric"):
+        raise ConfigError("process_path: a control path (PathControl) cannot be overwritten with a geometric "
+                          "path; call it with in_place=False")
     si = checker.si
-    out = array_to_path(si, apply(name, path_to_array(path, si.getStateDimension()), checker, **params))
+    out = process_states(StatePath.from_geometric(path, si), name, checker, **params)
     if not in_place:
-        return out
+        return out.to_geometric()
     path.clear()
-    for i in range(out.getStateCount()):
-        path.append(out.getState(i))
+    for state in out.states:
+        path.append(state)
     return path
 
 

@@ -1,13 +1,21 @@
 """The post-processor registry: name -> function with documented parameters.
 
-A post-processor is a plain function ``fn(path, checker, **params) -> (M, d)
-ndarray`` over an (N, d) waypoint array [m]; ``checker`` is a
-:class:`~kns_ompl.postprocess._checker.PathChecker` (or ``None`` when the
-function needs no world). It must not modify ``path``.
+A post-processor is a plain function ``fn(path, checker, **params)``;
+``checker`` is a :class:`~kns_ompl.postprocess._checker.PathChecker` (or
+``None`` when the function needs no world). It must not modify ``path``. Two
+interfaces (``register(..., interface=...)``):
+
+- ``"path"`` (the built-ins): ``path`` is a
+  :class:`~kns_ompl.postprocess._path.StatePath` (OMPL states of any space
+  with their ``SpaceInformation``); ``fn`` returns an increasing index
+  selection (the original states are kept) or a new ``StatePath``.
+- ``"array"`` (the default, for existing plug-ins): ``path`` is an (N, d)
+  waypoint array [m]; ``fn`` returns an (M, d) array. Such an entry runs on
+  R^n paths only.
 
 Register with the decorator::
 
-    @register("rdp", epsilon=Param(1.0, "m", "distance tolerance", minimum=0))
+    @register("rdp", interface="path", epsilon=Param(1.0, "m", "distance tolerance", minimum=0))
     def rdp(path, checker=None, epsilon=1.0): ...
 
 Third-party packages add entries through the entry-point group
@@ -30,9 +38,12 @@ from typing import Any, Callable
 
 from ..errors import ConfigError
 
-__all__ = ["Param", "PostProcessor", "register", "get", "names", "ENTRY_POINT_GROUP"]
+__all__ = ["Param", "PostProcessor", "register", "get", "names", "ENTRY_POINT_GROUP", "INTERFACES"]
 
 ENTRY_POINT_GROUP = "kns_ompl.postprocessors"
+
+#: What a post-processor function takes and returns (see the module docstring).
+INTERFACES = ("path", "array")
 
 #: Valid post-processor names: lower case, so that they are safe in specs
 #: (``name:key=value``), file names and OMPL planner names (after ``-`` -> ``_``).
@@ -108,12 +119,16 @@ class PostProcessor:
     ----------
     name : str
     fn : callable
-        ``fn(path, checker, **params) -> (M, d) ndarray``.
+        ``fn(path, checker, **params)``: see ``interface``.
     params : dict[str, Param]
     description : str
         One line.
     needs_checker : bool
         True when ``fn`` queries the world (needs a :class:`PathChecker`).
+    interface : {"path", "array"}
+        ``"path"``: ``fn`` takes a ``StatePath`` and returns state indices or a
+        ``StatePath`` (any state space); ``"array"``: ``fn`` takes and returns
+        (N, d) arrays (R^n only).
     """
 
     name: str
@@ -121,6 +136,7 @@ class PostProcessor:
     params: dict
     description: str = ""
     needs_checker: bool = False
+    interface: str = "array"
 
     def resolve(self, params: dict) -> dict:
         """Defaults updated with ``params``, each validated; unknown names are an error."""
@@ -136,15 +152,20 @@ class PostProcessor:
     def describe(self) -> dict:
         """Plain-data description: name, description, needs_checker and each parameter."""
         return {"name": self.name, "description": self.description, "needs_checker": self.needs_checker,
-                "params": {k: p.describe() for k, p in self.params.items()}}
+                "interface": self.interface, "params": {k: p.describe() for k, p in self.params.items()}}
 
 
 _REGISTRY: dict[str, PostProcessor] = {}
 _entry_points_loaded = False
 
 
-def register(name: str, description: str = "", needs_checker: bool = False, **params: Param):
+def register(name: str, description: str = "", needs_checker: bool = False, interface: str = "array",
+             **params: Param):
     """Decorator registering ``fn(path, checker, **params)`` under ``name``.
+
+    ``interface`` is ``"path"`` (``fn`` works on a ``StatePath``, any space)
+    or ``"array"`` (``fn`` works on (N, d) arrays, R^n only; the default, so
+    that existing plug-ins keep working).
 
     ``name`` must match :data:`NAME_PATTERN`; registering a different function
     under a taken name is a :class:`ConfigError` (re-registering the same
@@ -152,6 +173,8 @@ def register(name: str, description: str = "", needs_checker: bool = False, **pa
     """
     if not NAME_PATTERN.match(str(name)):
         raise ConfigError(f"post-processor name {name!r}: use lower-case letters, digits, '-' and '_'")
+    if interface not in INTERFACES:
+        raise ConfigError(f"post-processor {name}: interface {interface!r} is not one of {', '.join(INTERFACES)}")
     for key, param in params.items():
         if not isinstance(param, Param):
             raise ConfigError(f"post-processor {name}: parameter {key} must be a Param, got {param!r}")
@@ -162,7 +185,7 @@ def register(name: str, description: str = "", needs_checker: bool = False, **pa
         if old is not None and _qualname(old.fn) != _qualname(fn):
             raise ConfigError(f"post-processor {name!r} is already registered by {_qualname(old.fn)}")
         doc = description or ((fn.__doc__ or "").strip().splitlines() or [""])[0]
-        _REGISTRY[name] = PostProcessor(name, fn, dict(params), doc, needs_checker)
+        _REGISTRY[name] = PostProcessor(name, fn, dict(params), doc, needs_checker, interface)
         return fn
 
     return decorate

@@ -11,14 +11,20 @@ motion, so a valid input path gives a valid output path; it can repeat
 (``passes``) and keep a clearance on its shortcuts (``margin``). See
 :func:`kns_safe` and ``docs/postprocessors.md``.
 
-The turning angles and the keep rule live in :mod:`._kns_kernel`.
+Both work on a :class:`~kns_ompl.postprocess._path.StatePath` of any state
+space and return the kept indices, so the original states (orientations
+included) come through unchanged. The turning angles are computed on the
+path's position coordinates by default (``coords``). The turning angles and
+the keep rule live in :mod:`._kns_kernel`.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from ..ompl_adapter import COORDS
 from ._checker import PathChecker
+from ._path import StatePath, accepts_arrays, kernel_coords
 from ._kns_kernel import DEFAULT_THRESHOLD_DEG, RULES, THRESHOLD_RANGE_DEG, kns_mask
 from ._registry import Param, register
 
@@ -30,42 +36,51 @@ _RULE = Param("pseudocode", "", "pseudocode: keep a waypoint iff its angle <= th
               "text: drop it iff its angle <= threshold (section 3.1)", choices=RULES)
 
 
+_COORDS = Param("position", "", "coordinates the turning angles are computed on: position (x, y of SE(2); x, y, z "
+                "of SE(3); all of R^n) or reals (every real value of the state, e.g. SE(3) quaternions)",
+                choices=COORDS)
+
+
 @register("kns", description="KNS waypoint reduction, one pass (the paper's algorithm; ignores obstacles)",
-          threshold=_THRESHOLD, rule=_RULE)
-def kns(path, checker: PathChecker | None = None, threshold: float = DEFAULT_THRESHOLD_DEG,
-        rule: str = "pseudocode") -> np.ndarray:
+          interface="path", threshold=_THRESHOLD, rule=_RULE, coords=_COORDS)
+@accepts_arrays
+def kns(path: StatePath, checker: PathChecker | None = None, threshold: float = DEFAULT_THRESHOLD_DEG,
+        rule: str = "pseudocode", coords: str = "position") -> np.ndarray:
     """Keep the waypoints the KNS rule keeps.
 
     Parameters
     ----------
-    path : (N, d) ndarray [m]
-        Finite waypoints, d >= 2; not modified.
+    path : StatePath
+        N states of any supported space; not modified.
     checker : PathChecker, optional
         Unused (plain KNS ignores obstacles).
     threshold : float [deg], in [0, 180]
     rule : {"pseudocode", "text"}
+    coords : {"position", "reals"}
+        The (N, k) view the turning angles (eq. 10) are computed on.
 
     Returns
     -------
-    (M, d) ndarray, M <= N
-        A new array: the kept rows of ``path``, in order, first and last
-        included; paths of 0, 1 or 2 waypoints come back unchanged (copied).
+    (M,) int ndarray, M <= N
+        Increasing indices of the kept states, first and last included; a
+        path of 0, 1 or 2 states keeps them all.
     """
-    p = np.asarray(path, dtype=float)
-    if len(p) <= 2:
-        return p.copy()
-    return p[kns_mask(p, threshold, rule)]
+    if len(path) <= 2:
+        return np.arange(len(path))
+    return np.flatnonzero(kns_mask(kernel_coords(path, coords), threshold, rule))
 
 
-@register("kns-safe", needs_checker=True,
+@register("kns-safe", needs_checker=True, interface="path",
           description="KNS that drops a waypoint only where the shortcut is a valid motion (valid in, valid out)",
           threshold=_THRESHOLD, rule=_RULE,
           passes=Param(1, "", "number of passes, each on the previous pass's output; 0 = until a pass drops nothing",
                        minimum=0),
           margin=Param(0.0, "m", "clearance every new shortcut must keep (obstacles grown by margin); "
-                       "original segments are kept as they are", minimum=0.0))
-def kns_safe(path, checker: PathChecker, threshold: float = DEFAULT_THRESHOLD_DEG, rule: str = "pseudocode",
-             passes: int = 1, margin: float = 0.0) -> np.ndarray:
+                       "original segments are kept as they are", minimum=0.0),
+          coords=_COORDS)
+@accepts_arrays
+def kns_safe(path: StatePath, checker: PathChecker, threshold: float = DEFAULT_THRESHOLD_DEG,
+             rule: str = "pseudocode", passes: int = 1, margin: float = 0.0, coords: str = "position") -> np.ndarray:
     """KNS with every shortcut checked: a valid input path gives a valid output path.
 
     One pass walks the interior waypoints in order, keeping ``K``, the last
@@ -78,11 +93,12 @@ def kns_safe(path, checker: PathChecker, threshold: float = DEFAULT_THRESHOLD_DE
 
     Parameters
     ----------
-    path : (N, d) ndarray [m]
-        Finite waypoints; not modified.
+    path : StatePath
+        N states of any supported space; not modified. Motions are checked
+        by ``path.motion_valid`` (``si.checkMotion``, or the checker's world
+        for a bare array).
     checker : PathChecker
-        Motion checks (``SpaceInformation.checkMotion`` when the checker
-        carries one, else the collision world).
+        Its world, for ``margin``.
     threshold : float [deg], in [0, 180]
     rule : {"pseudocode", "text"}
     passes : int, >= 0
@@ -90,34 +106,43 @@ def kns_safe(path, checker: PathChecker, threshold: float = DEFAULT_THRESHOLD_DE
         passes, since each pass that continues drops a waypoint).
     margin : float [m], >= 0
         Clearance each new shortcut must keep: shortcuts are checked with
-        ``checker.inflated(margin)`` (obstacles grown by ``margin``, needs the
-        checker's world). It constrains only the shortcuts this function
-        creates; input segments closer than ``margin`` are kept as they are.
+        ``checker.inflated(margin)`` on the position coordinates (obstacles
+        grown by ``margin``, needs the checker's planar world). It
+        constrains only the shortcuts this function creates; input segments
+        closer than ``margin`` are kept as they are.
+    coords : {"position", "reals"}
+        The view the turning angles are computed on.
 
     Returns
     -------
-    (M, d) ndarray, M <= N
-        A new array: a subsequence of ``path`` with the same end points, no
-        longer than ``path``. Deterministic.
+    (M,) int ndarray, M <= N
+        Increasing indices of a subsequence with the same end points, no
+        longer than the input. Deterministic.
     """
-    p = np.asarray(path, dtype=float)
-    shortcut = checker.inflated(margin) if margin > 0 else checker
+    p = kernel_coords(path, coords)
+    if margin > 0:
+        shortcut, position = checker.inflated(margin), path.coords("position")
+
+        def valid(i, j):
+            return shortcut.motion_valid(position[i], position[j])
+    else:
+        valid = path.motion_valid
     keep = np.arange(len(p))
     done = 0
     while len(keep) > 2 and (passes == 0 or done < passes):
-        sub = _safe_pass(p[keep], kns_mask(p[keep], threshold, rule), shortcut)
+        sub = _safe_pass(keep, kns_mask(p[keep], threshold, rule), valid)
         done += 1
         if len(sub) == len(keep):
             break
         keep = keep[sub]
-    return p[keep]
+    return keep
 
 
-def _safe_pass(p: np.ndarray, kns_keep: np.ndarray, checker: PathChecker) -> np.ndarray:
-    """Indices of ``p`` kept by one checked pass, given the KNS keep-mask of ``p``."""
+def _safe_pass(keep: np.ndarray, kns_keep: np.ndarray, valid) -> np.ndarray:
+    """Positions in ``keep`` kept by one checked pass, given the KNS keep-mask of ``keep``'s states."""
     kept = [0]
-    for i in range(1, len(p) - 1):
-        if kns_keep[i] or not checker.motion_valid(p[kept[-1]], p[i + 1]):
+    for i in range(1, len(keep) - 1):
+        if kns_keep[i] or not valid(int(keep[kept[-1]]), int(keep[i + 1])):
             kept.append(i)
-    kept.append(len(p) - 1)
+    kept.append(len(keep) - 1)
     return np.asarray(kept)

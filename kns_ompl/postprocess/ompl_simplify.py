@@ -1,9 +1,10 @@
 """OMPL's ``PathSimplifier`` operations as registry entries ``ompl-reduce`` ... ``ompl-bspline``.
 
-Each entry builds an ``og.PathGeometric`` on the checker's
+Each entry builds an ``og.PathGeometric`` of the path's states on the path's
 ``SpaceInformation`` (the problem's, so motions are checked exactly as the
-planner checks them), runs one real ``og.PathSimplifier(si)`` operation with
-OMPL's parameters and defaults, and returns the waypoints. The simplifier is
+planner checks them, on any state space), runs one real
+``og.PathSimplifier(si)`` operation with OMPL's parameters and defaults, and
+returns the resulting states. The simplifier is
 built without a goal, so the end points never move.
 
 =================  =======================  ==========================================
@@ -28,8 +29,9 @@ from typing import Callable
 import numpy as np
 from ompl import geometric as og
 
-from ..ompl_adapter import array_to_path, path_to_array, seed_ompl
+from ..ompl_adapter import path_states, seed_ompl, states_to_path
 from ._checker import PathChecker
+from ._path import ArrayPath, StatePath
 from ._registry import Param, register
 
 __all__ = ["ompl_reduce", "ompl_shortcut", "ompl_rope", "ompl_max", "ompl_bspline", "run_simplifier"]
@@ -42,40 +44,42 @@ _SEED = Param(None, "", "if set, reseed OMPL's global RNG (seed_ompl) first; thi
               "planners created afterwards", minimum=1, integer=True)
 
 
-def run_simplifier(path, checker: PathChecker, who: str, operate: Callable, seed: int | None = None) -> np.ndarray:
-    """Run ``operate(og.PathSimplifier(si), path_geometric)`` on a copy of ``path``; returns the waypoints.
+def run_simplifier(path: StatePath, checker: PathChecker | None, who: str, operate: Callable,
+                   seed: int | None = None) -> StatePath | np.ndarray:
+    """Run ``operate(og.PathSimplifier(si), path_geometric)`` on a copy of ``path``; returns the new path.
 
-    Paths of 0, 1 or 2 waypoints come back unchanged (copied): there is
-    nothing interior to simplify.
+    ``si`` is the path's ``SpaceInformation`` (for a bare array, the
+    checker's). Paths of 0, 1 or 2 states come back unchanged (all indices):
+    there is nothing interior to simplify.
     """
-    p = np.asarray(path, dtype=float)
-    if len(p) <= 2:
-        return p.copy()
-    si = checker.require_si(who)
-    geometric = array_to_path(si, p)
+    if len(path) <= 2:
+        return np.arange(len(path))
+    si = checker.require_si(who) if isinstance(path, ArrayPath) else path.si
+    geometric = states_to_path(si, path.states)
     if seed is not None:
         seed_ompl(seed)
     operate(og.PathSimplifier(si), geometric)
-    return path_to_array(geometric, si.getStateDimension())
+    return path.with_states(path_states(geometric, si))
 
 
-@register("ompl-reduce", needs_checker=True, description="OMPL PathSimplifier.reduceVertices (random vertex shortcuts)",
+@register("ompl-reduce", needs_checker=True, interface="path",
+          description="OMPL PathSimplifier.reduceVertices (random vertex shortcuts)",
           max_steps=_MAX_STEPS, max_empty_steps=_MAX_EMPTY_STEPS,
           range_ratio=Param(0.33, "", "largest shortcut, as a fraction of the number of states (OMPL rangeRatio)",
                             minimum=0.0, maximum=1.0),
           seed=_SEED)
-def ompl_reduce(path, checker: PathChecker, max_steps: int = 0, max_empty_steps: int = 0, range_ratio: float = 0.33,
-                seed: int | None = None) -> np.ndarray:
+def ompl_reduce(path: StatePath, checker: PathChecker, max_steps: int = 0, max_empty_steps: int = 0,
+                range_ratio: float = 0.33, seed: int | None = None) -> StatePath:
     """``reduceVertices``: connect random non-consecutive waypoints, drop those in between.
 
-    Returns a subsequence of ``path`` with the same end points; valid where
-    ``path`` is valid.
+    Returns a subsequence of ``path``'s states (copies, bit for bit) with the
+    same end points; valid where ``path`` is valid.
     """
     return run_simplifier(path, checker, "ompl-reduce",
                           lambda ps, pg: ps.reduceVertices(pg, max_steps, max_empty_steps, range_ratio), seed)
 
 
-@register("ompl-shortcut", needs_checker=True,
+@register("ompl-shortcut", needs_checker=True, interface="path",
           description="OMPL PathSimplifier.partialShortcutPath (random shortcuts between points on segments)",
           max_steps=_MAX_STEPS, max_empty_steps=_MAX_EMPTY_STEPS,
           range_ratio=Param(0.33, "", "largest shortcut, as a fraction of the path length (OMPL rangeRatio)",
@@ -84,37 +88,37 @@ def ompl_reduce(path, checker: PathChecker, max_steps: int = 0, max_empty_steps:
                                "length (OMPL snapToVertex)", minimum=0.0, maximum=1.0),
           seed=_SEED)
 def ompl_shortcut(path, checker: PathChecker, max_steps: int = 0, max_empty_steps: int = 0, range_ratio: float = 0.33,
-                  snap_to_vertex: float = 0.005, seed: int | None = None) -> np.ndarray:
+                  snap_to_vertex: float = 0.005, seed: int | None = None) -> StatePath:
     """``partialShortcutPath``: shortcuts between random points on the segments (may add waypoints)."""
     return run_simplifier(
         path, checker, "ompl-shortcut",
         lambda ps, pg: ps.partialShortcutPath(pg, max_steps, max_empty_steps, range_ratio, snap_to_vertex), seed)
 
 
-@register("ompl-rope", needs_checker=True,
+@register("ompl-rope", needs_checker=True, interface="path",
           description="OMPL PathSimplifier.ropeShortcutPath (deterministic RRT-Rope shortcuts)",
           delta=Param(1.0, "m", "step between consecutive states tried on the path (OMPL delta)", minimum=1e-9),
           equivalence_tolerance=Param(0.1, "", "segments whose costs differ by less than this fraction of delta "
                                       "count as equal (OMPL equivalenceTolerance)", minimum=0.0))
-def ompl_rope(path, checker: PathChecker, delta: float = 1.0, equivalence_tolerance: float = 0.1) -> np.ndarray:
+def ompl_rope(path, checker: PathChecker, delta: float = 1.0, equivalence_tolerance: float = 0.1) -> StatePath:
     """``ropeShortcutPath``: deterministic shortcuts, furthest states first (may add waypoints)."""
     return run_simplifier(path, checker, "ompl-rope",
                           lambda ps, pg: ps.ropeShortcutPath(pg, delta, equivalence_tolerance))
 
 
-@register("ompl-max", needs_checker=True,
+@register("ompl-max", needs_checker=True, interface="path",
           description="OMPL PathSimplifier.simplifyMax (all shortcutting, then B-spline smoothing)", seed=_SEED)
-def ompl_max(path, checker: PathChecker, seed: int | None = None) -> np.ndarray:
+def ompl_max(path, checker: PathChecker, seed: int | None = None) -> StatePath:
     """``simplifyMax``: OMPL's full default simplification, run to completion."""
     return run_simplifier(path, checker, "ompl-max", lambda ps, pg: ps.simplifyMax(pg), seed)
 
 
-@register("ompl-bspline", needs_checker=True,
+@register("ompl-bspline", needs_checker=True, interface="path",
           description="OMPL PathSimplifier.smoothBSpline (subdivide and smooth; adds waypoints)",
           max_steps=Param(5, "", "number of subdivide-and-smooth steps (OMPL maxSteps)", minimum=0),
           min_change=Param(float(np.finfo(float).eps), "m",
                            "stop when no state moves by more than this (OMPL minChange)", minimum=0.0))
 def ompl_bspline(path, checker: PathChecker, max_steps: int = 5,
-                 min_change: float = float(np.finfo(float).eps)) -> np.ndarray:
+                 min_change: float = float(np.finfo(float).eps)) -> StatePath:
     """``smoothBSpline``: deterministic smoothing that keeps validity; increases the waypoint count."""
     return run_simplifier(path, checker, "ompl-bspline", lambda ps, pg: ps.smoothBSpline(pg, max_steps, min_change))

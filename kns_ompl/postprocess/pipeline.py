@@ -24,8 +24,9 @@ from typing import Callable
 
 from ompl import base as ob
 from ompl import geometric as og
+from ompl import util as ou
 
-from ..errors import ConfigError, PlanningError
+from ..errors import ConfigError, KnsError, PlanningError
 from ..planners import make_planner
 from . import parse_spec, process_path
 from ._checker import PathChecker
@@ -36,13 +37,18 @@ __all__ = ["postprocess_solution", "PostProcessedPlanner", "wrapped_allocator", 
 PlannerLike = str | ob.Planner | Callable[[ob.SpaceInformation], ob.Planner]
 
 
-def postprocess_solution(simple_setup: og.SimpleSetup, post: str, checker: PathChecker | None = None,
+def postprocess_solution(simple_setup, post: str, checker: PathChecker | None = None,
                          **params) -> og.PathGeometric:
     """Post-process ``simple_setup``'s solution path in place and return it.
 
+    Works on any state space :func:`~kns_ompl.postprocess.process_path`
+    supports. For an ``oc.SimpleSetup`` the solution is a control path: a new
+    ``og.PathGeometric`` of its states (``asGeometric()``) is post-processed
+    and returned, and the setup's control solution is left as it is.
+
     Parameters
     ----------
-    simple_setup : og.SimpleSetup
+    simple_setup : og.SimpleSetup or oc.SimpleSetup
         After a successful ``solve``.
     post : str
         Registry name, optionally with parameters (``"kns:threshold=45"``).
@@ -60,7 +66,8 @@ def postprocess_solution(simple_setup: og.SimpleSetup, post: str, checker: PathC
     if not simple_setup.haveSolutionPath():
         raise PlanningError(f"cannot post-process with {post}: the SimpleSetup has no solution path")
     checker = checker or PathChecker.from_setup(simple_setup)
-    return process_path(simple_setup.getSolutionPath(), post, checker, in_place=True, **params)
+    path = simple_setup.getSolutionPath()
+    return process_path(path, post, checker, in_place=not hasattr(path, "asGeometric"), **params)
 
 
 def wrapped_name(planner_name: str, post: str) -> str:
@@ -107,6 +114,10 @@ class PostProcessedPlanner(ob.Planner):
     :attr:`last_run` holds ``raw_length`` [m], ``raw_waypoints``,
     ``post_length`` [m], ``post_waypoints`` and ``post_time`` [s] (empty when
     the inner planner found nothing), e.g. for a benchmark post-run event.
+    If post-processing raises an input error (e.g. a state space the
+    post-processors cannot handle), the run reports no solution (status
+    ``CRASH``), OMPL's log gets one error line and ``last_run`` holds
+    ``error``, so a benchmark goes on and still writes its log.
     ``getPlannerData`` is not forwarded (overriding it from Python aborts
     inside ``ompl.tools.Benchmark`` with OMPL 2.0.1), so a benchmark logs
     ``graph states`` 0 for a wrapped planner; read ``wrapper.inner``'s data
@@ -149,7 +160,13 @@ class PostProcessedPlanner(ob.Planner):
         difference = float(pdef.getSolutionDifference())
         raw_length, raw_count = float(raw.length()), int(raw.getStateCount())
         t0 = time.perf_counter()
-        out = process_path(raw, self.post, self.checker, **self.post_params)
+        try:
+            out = process_path(raw, self.post, self.checker, **self.post_params)
+        except KnsError as exc:  # e.g. an unsupported state space: a failed run, not a crashed benchmark
+            ou.OMPL_ERROR(f"{self.getName()}: post-processor {self.post}: {exc}")
+            pdef.clearSolutionPaths()
+            self.last_run = {"error": str(exc)}
+            return ob.PlannerStatus(ob.PlannerStatus.CRASH)
         elapsed = time.perf_counter() - t0
         pdef.clearSolutionPaths()
         pdef.addSolutionPath(out, approximate, difference if approximate else 0.0, self.getName())

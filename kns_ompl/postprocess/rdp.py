@@ -11,7 +11,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..ompl_adapter import COORDS
 from ._checker import PathChecker
+from ._path import StatePath, accepts_arrays, kernel_coords
 from ._rdp_kernel import VARIANTS, rdp_mask
 from ._registry import Param, register
 
@@ -22,31 +24,35 @@ __all__ = ["rdp", "DEFAULT_EPSILON"]
 DEFAULT_EPSILON = 1.0
 
 
-@register("rdp", description="Ramer-Douglas-Peucker waypoint reduction (ignores obstacles)",
+@register("rdp", description="Ramer-Douglas-Peucker waypoint reduction (ignores obstacles)", interface="path",
           epsilon=Param(DEFAULT_EPSILON, "m", "distance tolerance: a chord is split iff a point is farther "
                         "than epsilon", minimum=0.0),
           variant=Param("line", "", "line: distance to the infinite line through the chord's end points "
-                        "(PyPI rdp); segment: distance to the chord segment (shapely/GEOS)", choices=VARIANTS))
-def rdp(path, checker: PathChecker | None = None, epsilon: float = DEFAULT_EPSILON,
-        variant: str = "line") -> np.ndarray:
+                        "(PyPI rdp); segment: distance to the chord segment (shapely/GEOS)", choices=VARIANTS),
+          coords=Param("position", "", "coordinates the distances are computed on: position (x, y of SE(2); "
+                       "x, y, z of SE(3); all of R^n) or reals (every real value of the state)", choices=COORDS))
+@accepts_arrays
+def rdp(path: StatePath, checker: PathChecker | None = None, epsilon: float = DEFAULT_EPSILON,
+        variant: str = "line", coords: str = "position") -> np.ndarray:
     """Keep the waypoints Ramer-Douglas-Peucker keeps.
 
     Parameters
     ----------
-    path : (N, d) ndarray [m]
-        Finite waypoints, d >= 2; not modified.
+    path : StatePath
+        N states of any supported space; not modified.
     checker : PathChecker, optional
         Unused.
     epsilon : float [m], >= 0
+        In the units of the ``coords`` view (Euclidean distance on it).
     variant : {"line", "segment"}
+    coords : {"position", "reals"}
 
     Returns
     -------
-    (M, d) ndarray, M <= N
-        A new array: the kept rows, first and last included; paths of 0, 1
-        or 2 waypoints come back unchanged (copied).
+    (M,) int ndarray, M <= N
+        Increasing indices of the kept states, first and last included; a
+        path of 0, 1 or 2 states keeps them all.
     """
-    p = np.asarray(path, dtype=float)
-    if len(p) <= 2:
-        return p.copy()
-    return p[rdp_mask(p, epsilon, variant)]
+    if len(path) <= 2:
+        return np.arange(len(path))
+    return np.flatnonzero(rdp_mask(kernel_coords(path, coords), epsilon, variant))

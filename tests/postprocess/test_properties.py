@@ -15,7 +15,8 @@ from hypothesis.extra.numpy import arrays
 
 from kns_ompl.collision import World
 from kns_ompl.metrics import path_length
-from kns_ompl.postprocess import PathChecker, apply
+from kns_ompl.postprocess import ArrayPath, PathChecker, apply
+from kns_ompl.postprocess.kns import kns_safe
 
 SETTINGS = settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 FREE = PathChecker(World(robot_radius=0.0))  # no obstacles: kns-safe's checks all pass
@@ -81,17 +82,9 @@ def test_kns_safe_keeps_valid_paths_valid(case, rule, threshold, passes, margin,
     event("plain kns valid" if world.path_valid(apply("kns", path, rule=rule, threshold=threshold))
           else "plain kns invalid")
     grown = world.inflated(margin)
-    kept = _matching_indices(out, path)
+    checker = PathChecker(world)
+    kept = kns_safe(ArrayPath(path, checker), checker, rule=rule, threshold=threshold, passes=passes, margin=margin)
+    np.testing.assert_array_equal(path[kept], out)  # the kept indices themselves: rows may repeat
     for i, j in zip(kept[:-1], kept[1:]):
         if j != i + 1:  # a shortcut made by kns-safe
             assert grown.motion_valid(path[i], path[j])
-
-
-def _matching_indices(sub, full) -> list[int]:
-    """Indices of ``full`` that the rows of its subsequence ``sub`` take, matched in order."""
-    out, j = [], 0
-    for i, row in enumerate(full):
-        if j < len(sub) and np.array_equal(row, sub[j]):
-            out.append(i)
-            j += 1
-    return out

@@ -42,7 +42,7 @@ def test_variants_differ_on_a_hook():
 
 
 def test_defaults_and_errors():
-    assert get("rdp").resolve({}) == {"epsilon": 1.0, "variant": "line"}
+    assert get("rdp").resolve({}) == {"epsilon": 1.0, "variant": "line", "coords": "position"}
     zigzag = np.array([[0, 0], [1, 0.9], [2, 0]], dtype=float)  # the middle point is 0.9 m off the chord
     np.testing.assert_array_equal(apply("rdp", zigzag), zigzag[[0, 2]])
     np.testing.assert_array_equal(apply("rdp", zigzag, epsilon=0.8), zigzag)
