@@ -57,6 +57,8 @@ __all__ = [
     "classify_collision_risk",
     "classify_safety_score",
     "path_measures",
+    "shape_measures",
+    "clearance_summary",
 ]
 
 # --------------------------------------------------------------------------
@@ -714,28 +716,55 @@ def path_measures(
         ``+inf`` only for an empty path or an obstacle-free ``clearance_fn``.
     """
     p = _as_path(path)
-    tol = _nonnegative(tolerance_deg, "tolerance_deg")
-    v = _positive(speed, "speed")
-    dr = _positive(risk_distance, "risk_distance")
-    ds = _positive(safe_distance, "safe_distance")
     pts = sample_path(p, resolution)
     c = _eval_clearance(pts, clearance_fn)
-    weights = _arc_weights(pts)
+    clearance = clearance_summary(c, _arc_weights(pts), risk_distance=risk_distance, safe_distance=safe_distance,
+                                  exact_min=(lambda cc: exact_min(pts, cc)) if exact_min is not None else None)
+    return {"length": path_length(p), "waypoints": waypoint_count(p),
+            **shape_measures(p, speed=speed, tolerance_deg=tolerance_deg), **clearance,
+            "valid": bool(c.size > 0 and clearance["min_clearance"] > 0.0)}
+
+
+def shape_measures(path, *, speed: float = NOMINAL_SPEED, tolerance_deg: float = TURN_TOLERANCE_DEG) -> dict:
+    """The Euclidean shape measures of a path: ``turns``, ``curvature``, ``max_curvature`` [1/m], ``jerk`` [m/s^3].
+
+    ``path`` is an (N, d) array, d >= 2 (for a state path, its position
+    part). Same values as in :func:`path_measures`.
+    """
+    p = _as_path(path)
+    tol = _nonnegative(tolerance_deg, "tolerance_deg")
+    v = _positive(speed, "speed")
     kappa = menger_curvatures(p)
+    return {"turns": count_turns(p, tol), "curvature": float(kappa.mean()) if kappa.size else 0.0,
+            "max_curvature": float(kappa.max()) if kappa.size else 0.0, "jerk": jerk(p, v)}
+
+
+def clearance_summary(clearance, weights=None, *, risk_distance: float = RISK_DISTANCE,
+                      safe_distance: float = SAFE_DISTANCE, exact_min: Callable | None = None) -> dict:
+    """Clearance measures of sampled clearances: ``min_clearance``, ``mean_clearance`` [m], ``collision_risk``, ``safety_score``.
+
+    Parameters
+    ----------
+    clearance : (M,) array_like [m]
+        Clearance of the M samples of a path.
+    weights : (M,) array_like, optional
+        Weights of the samples in the mean and the risk (default uniform).
+    exact_min : callable, optional
+        ``exact_min(clearance) -> float`` replaces the minimum (and so the
+        safety score), see :func:`path_measures`.
+
+    Returns
+    -------
+    dict
+        As in :func:`path_measures`; ``+inf`` clearances and a risk of 0 for
+        no samples.
+    """
+    c = np.asarray(clearance, dtype=float).ravel()
+    dr = _positive(risk_distance, "risk_distance")
+    ds = _positive(safe_distance, "safe_distance")
+    w = np.ones(c.size) if weights is None else np.asarray(weights, dtype=float)
     cmin = float(c.min()) if c.size else float("inf")
     if exact_min is not None and c.size:
-        cmin = float(exact_min(pts, c))
-    cmean = _weighted_mean(c, weights) if c.size else float("inf")
-    return {
-        "length": path_length(p),
-        "waypoints": waypoint_count(p),
-        "turns": count_turns(p, tol),
-        "curvature": float(kappa.mean()) if kappa.size else 0.0,
-        "max_curvature": float(kappa.max()) if kappa.size else 0.0,
-        "jerk": jerk(p, v),
-        "min_clearance": cmin,
-        "mean_clearance": cmean,
-        "collision_risk": _risk_from_clearance(c, weights, dr),
-        "safety_score": _safety_from_min(cmin, ds),
-        "valid": bool(c.size > 0 and cmin > 0.0),
-    }
+        cmin = float(exact_min(c))
+    return {"min_clearance": cmin, "mean_clearance": _weighted_mean(c, w) if c.size else float("inf"),
+            "collision_risk": _risk_from_clearance(c, w, dr), "safety_score": _safety_from_min(cmin, ds)}
