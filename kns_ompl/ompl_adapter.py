@@ -286,10 +286,10 @@ def states_to_array(space: ob.StateSpace, states, columns) -> np.ndarray:
     fill a Python list), so it works for any space :func:`space_layout` accepts.
     """
     value = space.getValueAddressAtIndex
-    out = np.empty((len(states), len(columns)), dtype=float)
-    for i, state in enumerate(states):
-        out[i] = [value(state, j) for j in columns]
-    return out
+    columns = list(columns)
+    flat = np.fromiter((value(state, j) for state in states for j in columns), dtype=float,
+                       count=len(states) * len(columns))
+    return flat.reshape(len(states), len(columns))
 
 
 def path_states(path, si: ob.SpaceInformation) -> list:

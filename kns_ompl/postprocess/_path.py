@@ -78,7 +78,11 @@ class StatePath:
         value (SE(2): x, y, yaw [rad]; SE(3): x, y, z, qx, qy, qz, qw).
         """
         if coords not in self._coords:
-            view = states_to_array(self.space, self.states, self.layout.columns(coords))
+            if "reals" not in self._coords:  # every view is read from the reals, once
+                reals = states_to_array(self.space, self.states, self.layout.columns("reals"))
+                reals.flags.writeable = False
+                self._coords["reals"] = reals
+            view = self._coords["reals"][:, list(self.layout.columns(coords))]
             view.flags.writeable = False
             self._coords[coords] = view
         return self._coords[coords]
