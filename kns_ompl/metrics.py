@@ -741,7 +741,7 @@ def shape_measures(path, *, speed: float = NOMINAL_SPEED, tolerance_deg: float =
 
 def clearance_summary(clearance, weights=None, *, risk_distance: float = RISK_DISTANCE,
                       safe_distance: float = SAFE_DISTANCE, exact_min: Callable | None = None) -> dict:
-    """Clearance measures of sampled clearances: ``min_clearance``, ``mean_clearance`` [m], ``collision_risk``, ``safety_score``.
+    """Clearance measures of sampled clearances: min and mean clearance [m], collision risk, safety score.
 
     Parameters
     ----------

@@ -11,6 +11,8 @@ from kns_ompl.postprocess import StatePath
 from kns_ompl.postprocess.evaluate import evaluate
 from kns_ompl.postprocess.evaluate_states import evaluate_states
 
+from ._ompl_helpers import real_bounds
+
 
 def test_planar_scenario_matches_the_array_measures(se07_plans):
     problem, raw = se07_plans["grid-apf"]
@@ -23,10 +25,7 @@ def test_planar_scenario_matches_the_array_measures(se07_plans):
 
 def _se2(checker_factory):
     space = ob.SE2StateSpace()
-    bounds = ob.RealVectorBounds(2)
-    bounds.setLow(-1)
-    bounds.setHigh(1)
-    space.setBounds(bounds)
+    space.setBounds(real_bounds(2, -1, 1))
     si = ob.SpaceInformation(space)
     si.setStateValidityChecker(checker_factory(si))
     si.setup()

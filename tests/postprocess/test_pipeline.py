@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import sqlite3
 
 import numpy as np
 import pytest
@@ -15,6 +14,8 @@ from kns_ompl.planners import make_planner
 from kns_ompl.planning import solve
 from kns_ompl.postprocess import PathChecker, PostProcessedPlanner, apply, postprocess_solution, wrapped_allocator
 from kns_ompl.postprocess.pipeline import wrapped_name
+
+from ._ompl_helpers import benchmark_rows
 from kns_ompl.scenario import load_scenario
 
 
@@ -92,17 +93,10 @@ def test_wrapper_runs_inside_ompl_benchmark(problem, tmp_path, monkeypatch):
     post_lengths = []
     bench.setPostRunEvent(lambda planner, run: post_lengths.append((planner.getName(),
                                                                    planner.last_run["post_length"])))
-    request = ot.Request()
-    request.maxTime, request.runCount, request.displayProgress, request.simplify = 2.0, 2, False, False
-    bench.benchmark(request)
-    bench.saveResultsToFile(str(tmp_path / "bench.log"))
-    ot.readBenchmarkLog(str(tmp_path / "bench.db"), [str(tmp_path / "bench.log")], False)
-    with sqlite3.connect(tmp_path / "bench.db") as db:
-        rows = db.execute("SELECT plannerConfigs.name, runs.solution_length, runs.solved FROM runs "
-                          "JOIN plannerConfigs ON runs.plannerid = plannerConfigs.id ORDER BY runs.id").fetchall()
+    rows = benchmark_rows(bench, tmp_path, 2.0, 2)
     assert [r[0] for r in rows] == ["geometric_RRTConnect_kns_safe"] * 2 + ["geometric_GridAPF_kns"] * 2
-    assert all(r[2] == 1 for r in rows)
-    assert [r[1] for r in rows] == pytest.approx([length for _, length in post_lengths], abs=1e-4)
+    assert all(r[1] == 1 for r in rows)
+    assert [r[2] for r in rows] == pytest.approx([length for _, length in post_lengths], abs=1e-4)
     kns_length = float(np.hypot(*np.diff(apply("kns", solve(make_problem(problem.scenario), "grid-apf").path),
                                          axis=0).T).sum())
-    assert rows[2][1] == pytest.approx(kns_length, abs=1e-4)
+    assert rows[2][2] == pytest.approx(kns_length, abs=1e-4)

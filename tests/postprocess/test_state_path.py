@@ -11,13 +11,12 @@ from kns_ompl.errors import ConfigError, PathError
 from kns_ompl.ompl_adapter import space_layout
 from kns_ompl.postprocess import ArrayPath, PathChecker, Param, StatePath, apply, process_path, process_states, register
 
+from ._ompl_helpers import real_bounds
+
 
 def _se3_path(points, quaternions):
     space = ob.SE3StateSpace()
-    bounds = ob.RealVectorBounds(3)
-    bounds.setLow(-10)
-    bounds.setHigh(10)
-    space.setBounds(bounds)
+    space.setBounds(real_bounds(3, -10, 10))
     si = ob.SpaceInformation(space)
     si.setStateValidityChecker(lambda s: True)
     si.setup()

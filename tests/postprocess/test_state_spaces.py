@@ -9,7 +9,6 @@ paths, so the whole module runs in a few seconds.
 from __future__ import annotations
 
 import math
-import sqlite3
 
 import numpy as np
 import pytest
@@ -21,6 +20,8 @@ from ompl import tools as ot
 from kns_ompl.ompl_adapter import seed_ompl
 from kns_ompl.postprocess import PathChecker, StatePath, names, postprocess_solution, process_path, wrapped_allocator
 
+from ._ompl_helpers import benchmark_rows, real_bounds
+
 #: Entries whose output is a subsequence of the input states (kept states are the input's, bit for bit).
 SUBSEQUENCE = ("none", "kns", "kns-safe", "rdp", "ompl-reduce")
 #: Entries that ignore obstacles by design (the paper's KNS, RDP): their output is not checked for validity.
@@ -30,13 +31,6 @@ OBSTACLE_BLIND = ("kns", "rdp")
 SAME_AS_OMPL = ("ompl-rope",)
 #: Entries that may lengthen a path (B-spline smoothing).
 MAY_LENGTHEN = ("ompl-bspline", "ompl-max")
-
-
-def _bounds(dim, low, high):
-    b = ob.RealVectorBounds(dim)
-    b.setLow(low)
-    b.setHigh(high)
-    return b
 
 
 def _set_se2(state, x, y, yaw):
@@ -58,7 +52,7 @@ def _solve(ss, planner, seconds=1.0):
 def rigid_body_se2():
     """OMPL's RigidBodyPlanning.py: SE(2) in [-1, 1]^2, valid iff x < 0.6."""
     space = ob.SE2StateSpace()
-    space.setBounds(_bounds(2, -1, 1))
+    space.setBounds(real_bounds(2, -1, 1))
     ss = og.SimpleSetup(space)
     ss.setStateValidityChecker(lambda state: state.getX() < .6)
     ss.setStartAndGoalStates(_set_se2(space.allocState(), .5, -.8, 0.3), _set_se2(space.allocState(), -.5, .7, 2.5))
@@ -75,7 +69,7 @@ def planner_data_se3():
         return True
 
     space = ob.SE3StateSpace()
-    space.setBounds(_bounds(3, -10, 10))
+    space.setBounds(real_bounds(3, -10, 10))
     ss = og.SimpleSetup(space)
     start, goal = space.allocState(), space.allocState()
     for state, y in ((start, -9), (goal, 9)):
@@ -90,7 +84,7 @@ def planner_data_se3():
 
 def car(space):
     """A car in [-1, 1]^2 around a disc of radius 0.35 at the origin."""
-    space.setBounds(_bounds(2, -1, 1))
+    space.setBounds(real_bounds(2, -1, 1))
     ss = og.SimpleSetup(space)
     si = ss.getSpaceInformation()
     ss.setStateValidityChecker(lambda s: si.satisfiesBounds(s) and math.hypot(s.getX(), s.getY()) > 0.35)
@@ -115,7 +109,7 @@ def arm7():
         return True
 
     space = ob.RealVectorStateSpace(n)
-    space.setBounds(_bounds(n, -math.pi, math.pi))
+    space.setBounds(real_bounds(n, -math.pi, math.pi))
     ss = og.SimpleSetup(space)
     start, goal = space.allocState(), space.allocState()
     for i in range(n):
@@ -134,7 +128,7 @@ def compound_r2_so2():
     """
     space = ob.CompoundStateSpace()
     r2 = ob.RealVectorStateSpace(2)
-    r2.setBounds(_bounds(2, -1, 1))
+    r2.setBounds(real_bounds(2, -1, 1))
     space.addSubspace(r2, 1.0)
     space.addSubspace(ob.SO2StateSpace(), 0.5)
     ss = og.SimpleSetup(space)
@@ -159,9 +153,9 @@ def compound_r2_so2():
 def rigid_body_controls():
     """OMPL's RigidBodyPlanningWithControls.py (SE(2), controls (speed, turn rate) in [-0.3, 0.3])."""
     space = ob.SE2StateSpace()
-    space.setBounds(_bounds(2, -1, 1))
+    space.setBounds(real_bounds(2, -1, 1))
     cspace = oc.RealVectorControlSpace(space, 2)
-    cspace.setBounds(_bounds(2, -.3, .3))
+    cspace.setBounds(real_bounds(2, -.3, .3))
     ss = oc.SimpleSetup(cspace)
     si = ss.getSpaceInformation()
     ss.setStateValidityChecker(lambda state: si.satisfiesBounds(state))
@@ -210,16 +204,8 @@ def _reals(path, si):
     return StatePath.from_geometric(path, si).coords("reals")
 
 
-def _is_subsequence(sub, full) -> bool:
-    j = 0
-    for row in full:
-        if j < len(sub) and np.array_equal(row, sub[j]):
-            j += 1
-    return j == len(sub)
-
-
 @pytest.mark.parametrize("post", names())
-def test_every_post_processor_runs_on_every_space(problem, post):
+def test_every_post_processor_runs_on_every_space(problem, post, is_subsequence):
     name, _, si, path = problem
     before = _reals(path, si)
     assert len(before) >= 3 and path.check()
@@ -238,16 +224,16 @@ def test_every_post_processor_runs_on_every_space(problem, post):
     if post not in MAY_LENGTHEN:
         assert out.length() <= path.length() + 1e-9
     if post in SUBSEQUENCE:
-        assert _is_subsequence(after, before)  # every kept state is an input state, bit for bit
+        assert is_subsequence(after, before)  # every kept state is an input state, bit for bit
     if post == "kns-safe" and name != "control":
         assert len(after) < len(before)
 
 
-def test_se3_quaternions_come_through_bit_for_bit(solved):
+def test_se3_quaternions_come_through_bit_for_bit(solved, is_subsequence):
     _, _, si, path = _get(solved, "se3")
     out = process_path(path, "kns-safe:passes=0", PathChecker(None, si))
     quats = _reals(out, si)[:, 3:]
-    assert len(quats) < path.getStateCount() and _is_subsequence(quats, _reals(path, si)[:, 3:])
+    assert len(quats) < path.getStateCount() and is_subsequence(quats, _reals(path, si)[:, 3:])
     assert not np.allclose(quats[1:-1], [0, 0, 0, 1])  # RRTConnect's states do rotate
 
 
@@ -280,14 +266,7 @@ def test_benchmark_with_wrapped_kns_safe_on_se3(tmp_path, monkeypatch):
     bench.addPlannerAllocator(wrapped_allocator("rrtconnect", "kns-safe", passes=0))
     post = []
     bench.setPostRunEvent(lambda planner, run: post.append(planner.last_run))
-    request = ot.Request()
-    request.maxTime, request.runCount, request.displayProgress, request.simplify = 2.0, 2, False, False
-    bench.benchmark(request)
-    bench.saveResultsToFile(str(tmp_path / "se3.log"))
-    ot.readBenchmarkLog(str(tmp_path / "se3.db"), [str(tmp_path / "se3.log")], False)
-    with sqlite3.connect(tmp_path / "se3.db") as db:
-        rows = db.execute("SELECT plannerConfigs.name, runs.solved, runs.solution_length FROM runs "
-                          "JOIN plannerConfigs ON runs.plannerid = plannerConfigs.id ORDER BY runs.id").fetchall()
+    rows = benchmark_rows(bench, tmp_path, 2.0, 2)
     assert [r[:2] for r in rows] == [("geometric_RRTConnect_kns_safe", 1)] * 2
     assert [r[2] for r in rows] == pytest.approx([p["post_length"] for p in post], abs=1e-4)
     assert all(p["post_length"] <= p["raw_length"] and p["post_waypoints"] <= p["raw_waypoints"] for p in post)
@@ -303,10 +282,4 @@ def test_benchmark_survives_an_unsupported_space(tmp_path, monkeypatch):
     ss.setStartAndGoalStates(start, goal)
     bench = ot.Benchmark(ss, "discrete")
     bench.addPlannerAllocator(wrapped_allocator("rrtconnect", "kns"))
-    request = ot.Request()
-    request.maxTime, request.runCount, request.displayProgress, request.simplify = 0.5, 1, False, False
-    bench.benchmark(request)
-    bench.saveResultsToFile(str(tmp_path / "d.log"))
-    ot.readBenchmarkLog(str(tmp_path / "d.db"), [str(tmp_path / "d.log")], False)
-    with sqlite3.connect(tmp_path / "d.db") as db:
-        assert db.execute("SELECT solved, status FROM runs").fetchall()[0][0] == 0
+    assert [r[:2] for r in benchmark_rows(bench, tmp_path, 0.5, 1)] == [("geometric_RRTConnect_kns", 0)]
