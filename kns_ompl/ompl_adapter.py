@@ -44,7 +44,7 @@ __all__ = [
     "SpaceLayout",
     "space_layout",
     "states_to_array",
-    "path_states",
+    "geometric_copy",
     "states_to_path",
     "COORDS",
 ]
@@ -292,15 +292,15 @@ def states_to_array(space: ob.StateSpace, states, columns) -> np.ndarray:
     return flat.reshape(len(states), len(columns))
 
 
-def path_states(path, si: ob.SpaceInformation) -> list:
-    """Owned copies (``si.cloneState``) of the states of a ``PathGeometric``, or of a ``PathControl``'s.
+def geometric_copy(path) -> og.PathGeometric:
+    """A new ``og.PathGeometric`` owning copies of the states of ``path``.
 
-    A control path gives its states only (``asGeometric()``: the controls and
-    their durations are dropped).
+    A control path (``oc.PathControl``) gives its ``asGeometric()``: its
+    states only, the controls and their durations are dropped.
     """
     if hasattr(path, "asGeometric"):
-        path = path.asGeometric()
-    return [si.cloneState(s) for s in path.getStates()]
+        return path.asGeometric()
+    return og.PathGeometric(path)
 
 
 def states_to_path(si: ob.SpaceInformation, states) -> og.PathGeometric:

@@ -56,10 +56,11 @@ class PathChecker:
         return self.world
 
     def is_valid(self, q) -> bool:
+        """True when the waypoint ``q`` is valid (``si.isValid`` when available, else the world)."""
         if self.si is not None:
             from ..ompl_adapter import array_to_state
 
-            return bool(self.si.isValid(array_to_state(self.si.getStateSpace(), q)))
+            return self.state_valid(array_to_state(self.si.getStateSpace(), q))
         return self.require_world("validity").is_valid(_planar(q))
 
     def motion_valid(self, q0, q1) -> bool:
@@ -68,8 +69,16 @@ class PathChecker:
             from ..ompl_adapter import array_to_state
 
             space = self.si.getStateSpace()
-            return bool(self.si.checkMotion(array_to_state(space, q0), array_to_state(space, q1)))
+            return self.motion_valid_states(array_to_state(space, q0), array_to_state(space, q1))
         return self.require_world("motion check").motion_valid(_planar(q0), _planar(q1))
+
+    def state_valid(self, state) -> bool:
+        """``si.isValid(state)`` for an OMPL state of any space."""
+        return bool(self.require_si("state validity").isValid(state))
+
+    def motion_valid_states(self, s0, s1) -> bool:
+        """``si.checkMotion(s0, s1)`` for OMPL states of any space (the space's own interpolation)."""
+        return bool(self.require_si("motion check").checkMotion(s0, s1))
 
     def path_valid(self, path) -> bool:
         """True when every segment of ``path`` (N, d) passes :meth:`motion_valid` (one point: :meth:`is_valid`)."""

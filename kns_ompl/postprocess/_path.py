@@ -24,7 +24,7 @@ import functools
 import numpy as np
 
 from ..errors import ConfigError, PathError
-from ..ompl_adapter import array_to_state, as_waypoints, space_layout, states_to_array, states_to_path
+from ..ompl_adapter import array_to_path, as_waypoints, space_layout, states_to_array, states_to_path
 from ._checker import PathChecker
 
 __all__ = ["StatePath", "ArrayPath", "kernel_coords", "as_selection", "run_on_array", "accepts_arrays"]
@@ -37,24 +37,33 @@ class StatePath:
     ----------
     si : ompl.base.SpaceInformation
     states : sequence of ompl.base.State
-        States of ``si``'s space. They are used as given (not copied): build
-        with :meth:`from_geometric` (clones) or give states nobody else frees.
-        States are shared with :meth:`select` results: never modify one in
-        place, allocate new ones (``si.allocState``, ``si.cloneState``).
+        States of ``si``'s space, used as given (not copied). States are
+        shared with :meth:`select` results: never modify one in place.
+    owner : object, optional
+        What owns the states (e.g. the ``og.PathGeometric`` they belong to),
+        kept alive as long as this path and its selections. New states are
+        best made inside a ``PathGeometric`` (``og.PathGeometric(si, states)``
+        copies, ``interpolate`` inserts), which frees them when it goes.
     """
 
-    def __init__(self, si, states):
+    def __init__(self, si, states, owner=None):
         self.si = si
         self.states = list(states)
+        self._owner = owner  # keeps the object that owns (and frees) the states alive
         self._layout = None
         self._coords: dict[str, np.ndarray] = {}
 
     @classmethod
     def from_geometric(cls, path, si) -> "StatePath":
-        """Owned copies of the states of an ``og.PathGeometric`` (or an ``oc.PathControl``'s states)."""
-        from ..ompl_adapter import path_states
+        """The states of a copy of an ``og.PathGeometric`` (or of an ``oc.PathControl``'s ``asGeometric()``).
 
-        return cls(si, path_states(path, si))
+        The copy owns the states (OMPL frees them with it), so the input path
+        may change afterwards.
+        """
+        from ..ompl_adapter import geometric_copy
+
+        copy = geometric_copy(path)
+        return cls(si, copy.getStates(), owner=copy)
 
     def __len__(self) -> int:
         return len(self.states)
@@ -112,11 +121,12 @@ class StatePath:
 
     def select(self, indices) -> "StatePath":
         """The path through states ``indices`` (the same state objects, in that order)."""
-        return StatePath(self.si, [self.states[i] for i in np.asarray(indices, dtype=np.int64).tolist()])
+        return StatePath(self.si, [self.states[i] for i in np.asarray(indices, dtype=np.int64).tolist()],
+                         owner=self._owner)
 
-    def with_states(self, states) -> "StatePath":
-        """A path on the same ``SpaceInformation`` through ``states`` (used as given)."""
-        return StatePath(self.si, states)
+    def with_states(self, states, owner=None) -> "StatePath":
+        """A path on the same ``SpaceInformation`` through ``states`` (used as given), owned by ``owner``."""
+        return StatePath(self.si, states, owner)
 
     def to_geometric(self):
         """A new ``og.PathGeometric`` holding copies of the states."""
@@ -136,6 +146,7 @@ class ArrayPath(StatePath):
         self.array = waypoints
         self.checker = checker
         self._states = None
+        self._owner = None
 
     def __len__(self) -> int:
         return len(self.array)
@@ -150,8 +161,8 @@ class ArrayPath(StatePath):
     @property
     def states(self):
         if self._states is None:
-            space = self.si.getStateSpace()
-            self._states = [array_to_state(space, q) for q in as_waypoints(self.array, self.si.getStateDimension())]
+            self._owner = array_to_path(self.si, self.array)
+            self._states = self._owner.getStates()
         return self._states
 
     def coords(self, coords: str = "position") -> np.ndarray:
@@ -180,8 +191,8 @@ class ArrayPath(StatePath):
     def select(self, indices) -> "ArrayPath":
         return ArrayPath(self.array[np.asarray(indices, dtype=np.int64)], self.checker)
 
-    def with_states(self, states) -> StatePath:
-        return StatePath(self.si, states)
+    def with_states(self, states, owner=None) -> StatePath:
+        return StatePath(self.si, states, owner)
 
 
 def kernel_coords(path: StatePath, coords: str) -> np.ndarray:

@@ -29,7 +29,7 @@ from typing import Callable
 import numpy as np
 from ompl import geometric as og
 
-from ..ompl_adapter import path_states, seed_ompl, states_to_path
+from ..ompl_adapter import seed_ompl, states_to_path
 from ._checker import PathChecker
 from ._path import ArrayPath, StatePath
 from ._registry import Param, register
@@ -59,7 +59,7 @@ def run_simplifier(path: StatePath, checker: PathChecker | None, who: str, opera
     if seed is not None:
         seed_ompl(seed)
     operate(og.PathSimplifier(si), geometric)
-    return path.with_states(path_states(geometric, si))
+    return path.with_states(geometric.getStates(), owner=geometric)
 
 
 @register("ompl-reduce", needs_checker=True, interface="path",
