@@ -12,8 +12,9 @@ user calls:
 * OMPL's ``og.PathSimplifier(si).reduceVertices`` on a copy of the path (the
   copy is timed too: ``process_path`` also returns a new path),
 
-and prints medians [ms], the ratio to ``reduceVertices``, the kept states and
-the lengths (``PathGeometric.length()``). The first ``kns`` call of the
+and prints medians [ms], the ratio to ``reduceVertices``, the number of
+``checkMotion`` calls (``si.getCheckedMotionCount``), the kept states and the
+lengths (``PathGeometric.length()``). The first ``kns`` call of the
 process (numba cache load) is reported separately.
 
 Usage::
@@ -87,6 +88,13 @@ def _reduce_vertices(si, path):
     return copy
 
 
+def _motions(si, fn) -> int:
+    """Number of ``checkMotion`` calls one ``fn()`` makes."""
+    before = si.getCheckedMotionCount()
+    fn()
+    return si.getCheckedMotionCount() - before
+
+
 def run(quick: bool = False, states: int = STATES) -> list[dict]:
     quiet_ompl()
     si, path = se3_path(states)
@@ -94,16 +102,18 @@ def run(quick: bool = False, states: int = STATES) -> list[dict]:
     first_kns_ms = C.first_call_ms(lambda: process_path(path, "kns", checker))
     rows = []
     seed_ompl(1)
-    ref = C.time_call(lambda: _reduce_vertices(si, path), min_repeats=3 if quick else 5)
+    reference = lambda: _reduce_vertices(si, path)  # noqa: E731
+    ref = C.time_call(reference, min_repeats=3 if quick else 5)
     rows.append({"method": "OMPL reduceVertices", "median_ms": ref["median_ms"], "repeats": ref["repeats"],
                  "kept": ref["result"].getStateCount(), "length": ref["result"].length(),
-                 "valid": ref["result"].check(), "ratio": 1.0})
+                 "valid": ref["result"].check(), "ratio": 1.0, "motions": _motions(si, reference)})
     for post in POSTS:
-        t = C.time_call(lambda: process_path(path, post, checker), min_repeats=3 if quick else 5)
+        call = lambda: process_path(path, post, checker)  # noqa: E731
+        t = C.time_call(call, min_repeats=3 if quick else 5)
         out = t["result"]
         rows.append({"method": f"process_path {post}", "median_ms": t["median_ms"], "repeats": t["repeats"],
                      "kept": out.getStateCount(), "length": out.length(), "valid": out.check(),
-                     "ratio": C.ratio(t["median_ms"], ref["median_ms"])})
+                     "ratio": C.ratio(t["median_ms"], ref["median_ms"]), "motions": _motions(si, call)})
     for r in rows:
         r.update(states=states, raw_length=path.length(), first_kns_ms=first_kns_ms)
     return rows
@@ -113,9 +123,10 @@ def print_rows(rows: list[dict]) -> None:
     r0 = rows[0]
     print(f"SE(3) path: {r0['states']} states, length {r0['raw_length']:.2f}; "
           f"first process_path kns call of the process: {C.fmt_ms(r0['first_kns_ms'])} ms")
-    C.print_table(["method", "median ms", "/ reduceVertices", "kept", "length", "valid", "repeats"],
-                  [[r["method"], C.fmt_ms(r["median_ms"]), C.fmt_ratio(r["ratio"]), r["kept"], f"{r['length']:.2f}",
-                    r["valid"], r["repeats"]] for r in rows])
+    C.print_table(["method", "median ms", "/ reduceVertices", "checkMotion calls", "kept", "length", "valid",
+                   "repeats"],
+                  [[r["method"], C.fmt_ms(r["median_ms"]), C.fmt_ratio(r["ratio"]), r["motions"], r["kept"],
+                    f"{r['length']:.2f}", r["valid"], r["repeats"]] for r in rows])
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -94,3 +94,20 @@ def test_array_path_needs_no_ompl_for_kns_and_bad_results_are_named(monkeypatch)
 
     with pytest.raises(ConfigError, match="test-backwards.*not increasing"):
         apply("test-backwards", arr)
+
+
+def test_array_plugins_run_on_rn_only_and_margin_needs_a_world(monkeypatch):
+    from kns_ompl.postprocess import _registry
+
+    monkeypatch.setattr(_registry, "_REGISTRY", dict(_registry._REGISTRY))
+
+    @register("test-ends")
+    def ends(path, checker=None):
+        return path[[0, -1]]
+
+    si, path = _se3_path([(0, 0, 0), (1, 0, 0), (2, 1, 0)], QUATS[:3])
+    with pytest.raises(ConfigError, match="test-ends.*SE3StateSpace"):
+        process_path(path, "test-ends", PathChecker(None, si))
+    with pytest.raises(ConfigError, match="collision world"):
+        process_path(path, "kns-safe:margin=0.5", PathChecker(None, si))
+    assert apply("test-ends", np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 1.0]])).tolist() == [[0, 0], [2, 1]]
