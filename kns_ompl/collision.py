@@ -30,7 +30,8 @@ import math
 import fcl
 import numpy as np
 
-from .geometry import signed_distance_to_boxes, signed_distance_to_discs, signed_distance_to_obstacles
+from .geometry import (segment_box_distance, segment_disc_distance, signed_distance_to_boxes,
+                       signed_distance_to_discs, signed_distance_to_obstacles)
 from .scenario import Scenario
 
 __all__ = ["World", "default_resolution", "max_undetected_penetration"]
@@ -110,7 +111,9 @@ class World:
         self._unwritten.min_distance = -math.inf
         self._nearest_request = fcl.DistanceRequest(enable_nearest_points=True)
         self._box = None if self.bounds is None else tuple(map(float, self.bounds.ravel()))  # x0, y0, x1, y1
+        self._obstacle_boxes = self._own_aabbs()
         self._aabbs = self._obstacle_aabbs()
+        self._inflated: dict[float, World] = {}
         self._grid = _AabbGrid(self._aabbs, self._objects) if self._objects else None
 
     @classmethod
@@ -120,10 +123,17 @@ class World:
                    scenario.collision_resolution)
 
     def inflated(self, margin: float) -> "World":
-        """The same world with every obstacle grown by ``margin`` [m] (same checking resolution)."""
+        """The same world with every obstacle grown by ``margin`` [m] (same checking resolution).
+
+        Built once per margin and cached: later calls with the same margin return the same World.
+        """
         if margin == 0:
             return self
-        return World(self.discs, self.boxes, self.robot_radius + margin, self.bounds, self.resolution)
+        margin = float(margin)
+        if margin not in self._inflated:  # built once per margin: FCL objects and broad phase are costly
+            self._inflated[margin] = World(self.discs, self.boxes, self.robot_radius + margin, self.bounds,
+                                           self.resolution)
+        return self._inflated[margin]
 
     @property
     def obstacle_count(self) -> int:
@@ -314,6 +324,102 @@ class World:
                     ok[i] = False
         return ok
 
+    # --- straight motions: exact --------------------------------------------------
+    def motion_clearances(self, q0, q1) -> np.ndarray:
+        """Exact clearance [m] of the robot along each straight motion ``q0[m] -> q1[m]``; (M,).
+
+        ``q0``, ``q1`` (M, 2) [m]. The least :meth:`clearance` over every state
+        of the segment (the swept capsule's distance to the obstacles), from
+        the closed forms of :func:`kns_ompl.geometry.segment_clearance`;
+        negative is minus the penetration depth of the deepest state; ``inf``
+        without obstacles. Only the obstacles that numpy bounds cannot rule
+        out are measured exactly.
+        """
+        a = np.asarray(q0, dtype=float).reshape(-1, 2)
+        b = np.asarray(q1, dtype=float).reshape(-1, 2)
+        out = np.full(len(a), math.inf)
+        if not self._objects or not len(a):
+            return out
+        for start in range(0, len(a), BLOCK):
+            sa, sb = a[start:start + BLOCK], b[start:start + BLOCK]
+            lo, hi = np.minimum(sa, sb), np.maximum(sa, sb)
+            # an upper bound of each segment's least distance (at its start), and a lower bound per
+            # obstacle (its box to the segment's box): only obstacles below the upper bound can be nearest
+            upper = np.concatenate([signed_distance_to_discs(sa, self.discs),
+                                    signed_distance_to_boxes(sa, self.boxes)], axis=1).min(axis=1)
+            own = self._obstacle_boxes
+            gap = np.maximum(np.maximum(own[:, :2] - hi[:, None, :], lo[:, None, :] - own[:, 2:]), 0.0)
+            lower = np.hypot(gap[..., 0], gap[..., 1])
+            pad = AABB_PAD * (1.0 + np.abs(sa).max() + np.abs(sb).max() + np.abs(own).max())
+            rows, cols = np.nonzero(lower <= np.maximum(upper, 0.0)[:, None] + pad)
+            out[start:start + BLOCK] = self._pair_minima(sa, sb, rows, cols, len(sa))
+        return out - self.robot_radius
+
+    def motions_valid(self, q0, q1) -> np.ndarray:
+        """Exact check of each straight motion ``q0[m] -> q1[m]``, (M, 2) [m] each; (M,) bool.
+
+        True when both ends are inside the bounds (a box, so the whole segment
+        is) and the robot touches no obstacle anywhere along the segment:
+        exact clearance > 0 (touching counts as a collision, as for states).
+        Only obstacles whose grown box overlaps the segment's box are measured.
+        """
+        a = np.asarray(q0, dtype=float).reshape(-1, 2)
+        b = np.asarray(q1, dtype=float).reshape(-1, 2)
+        ok = self.points_in_bounds(a) & self.points_in_bounds(b)
+        if not self._objects:
+            return ok
+        box = self._aabbs
+        for start in range(0, len(a), BLOCK):
+            sa, sb = a[start:start + BLOCK], b[start:start + BLOCK]
+            lo, hi = np.minimum(sa, sb), np.maximum(sa, sb)
+            overlap = ((box[:, 0] <= hi[:, :1]) & (lo[:, :1] <= box[:, 2])
+                       & (box[:, 1] <= hi[:, 1:]) & (lo[:, 1:] <= box[:, 3]))
+            rows, cols = np.nonzero(overlap & ok[start:start + BLOCK, None])
+            if len(rows):
+                least = self._pair_minima(sa, sb, rows, cols, len(sa))
+                ok[start:start + BLOCK] &= least - self.robot_radius > 0.0
+        return ok
+
+    def motion_valid(self, q0, q1) -> bool:
+        """Exact check of the straight motion q0 -> q1 (2,) [m]: :meth:`motions_valid` of one motion."""
+        return bool(self.motions_valid(q0, q1)[0])
+
+    def motion_clearance(self, q0, q1) -> float:
+        """Exact clearance [m] along the straight motion q0 -> q1: :meth:`motion_clearances` of one motion."""
+        return float(self.motion_clearances(q0, q1)[0])
+
+    def path_check(self, path) -> tuple[bool, float]:
+        """Validity and exact minimum clearance [m] of ``path`` (N, 2) [m], from one computation.
+
+        The clearance is the least :meth:`motion_clearances` over the segments
+        (one waypoint: its state's, as a zero-length motion; ``inf`` for no
+        waypoints or no obstacles). Valid: at least one waypoint, every
+        waypoint inside the bounds, and clearance > 0.
+        """
+        path = np.asarray(path, dtype=float).reshape(-1, 2)
+        if not len(path):
+            return False, math.inf
+        ends = (path[:-1], path[1:]) if len(path) > 1 else (path, path)
+        clearance = float(self.motion_clearances(*ends).min())
+        return bool(self.points_in_bounds(path).all() and clearance > 0.0), clearance
+
+    def path_valid(self, path) -> bool:
+        """True when every segment of ``path`` (N, 2) is a valid motion (:meth:`path_check`)."""
+        return self.path_check(path)[0]
+
+    def path_clearance(self, path) -> float:
+        """Exact minimum clearance [m] of ``path`` (N, 2) over its segments (:meth:`path_check`)."""
+        return self.path_check(path)[1]
+
+    def points_in_bounds(self, points) -> np.ndarray:
+        """:meth:`in_bounds` for each row of ``points`` (M, 2) [m]; (M,) bool."""
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        if self._box is None:
+            return np.ones(len(pts), dtype=bool)
+        x0, y0, x1, y1 = self._box
+        return (x0 <= pts[:, 0]) & (pts[:, 0] <= x1) & (y0 <= pts[:, 1]) & (pts[:, 1] <= y1)
+
+    # --- straight motions: sampled (OMPL's DiscreteMotionValidator rule) ------------
     def sample_segment(self, q0, q1, resolution: float | None = None) -> np.ndarray:
         """States along the segment q0 -> q1 at spacing <= ``resolution``, both ends included; (n, 2)."""
         q0 = np.asarray(q0, dtype=float)
@@ -323,15 +429,17 @@ class World:
         t = np.linspace(0.0, 1.0, n + 1)[:, None]
         return q0 + t * (q1 - q0)
 
-    def motion_valid(self, q0, q1, resolution: float | None = None) -> bool:
-        """True when every state checked along q0 -> q1 (ends included) is valid."""
+    def sampled_motion_valid(self, q0, q1, resolution: float | None = None) -> bool:
+        """True when every state at ``resolution`` along q0 -> q1 (ends included) is valid.
+
+        Not exact: between the states the robot may overlap a grown obstacle by
+        up to :func:`max_undetected_penetration`. For comparison with
+        :meth:`motion_valid`.
+        """
         return all(self.is_valid(q) for q in self.sample_segment(q0, q1, resolution))
 
-    def path_valid(self, path, resolution: float | None = None) -> bool:
-        """True when every segment of ``path`` (N, 2) passes :meth:`motion_valid`.
-
-        Checks the same states (:meth:`sample_path`), all at once (:meth:`states_valid`).
-        """
+    def sampled_path_valid(self, path, resolution: float | None = None) -> bool:
+        """:meth:`sampled_motion_valid` for every segment of ``path`` (N, 2), all states at once."""
         path = np.asarray(path, dtype=float).reshape(-1, 2)
         if len(path) == 1:
             return self.is_valid(path[0])
@@ -356,6 +464,25 @@ class World:
         return q0[seg] + t[:, None] * delta[seg]
 
     # --- internals -----------------------------------------------------------------
+    def _pair_minima(self, a, b, rows, cols, m: int) -> np.ndarray:
+        """(m,) least signed distance [m] of segment ``a[i] -> b[i]`` over the obstacles paired with it.
+
+        ``rows[j]``, ``cols[j]``: segment and obstacle (``_objects`` order) of
+        pair j; ``inf`` for a segment without pairs.
+        """
+        out = np.full(m, math.inf)
+        k = len(self.discs)
+        disc = cols < k
+        if disc.any():
+            r = rows[disc]
+            d = segment_disc_distance(a[r], b[r] - a[r], self.discs[cols[disc]])
+            np.minimum.at(out, r, d)
+        if not disc.all():
+            r = rows[~disc]
+            d = segment_box_distance(a[r], b[r] - a[r], self.boxes[cols[~disc] - k])
+            np.minimum.at(out, r, d)
+        return out
+
     def _place(self, q) -> None:
         xyz = self._xyz
         xyz[0] = q[0]
@@ -374,14 +501,18 @@ class World:
         pad = AABB_PAD * (1.0 + np.abs(pts).max(initial=0.0) + np.abs(self._aabbs).max())
         return dist <= dist.min(axis=1, keepdims=True) + pad
 
+    def _own_aabbs(self) -> np.ndarray:
+        """Per obstacle (in ``_objects`` order): its own AABB, (K, 4) [m]."""
+        d = self.discs
+        discs = np.column_stack([d[:, :2] - d[:, 2:], d[:, :2] + d[:, 2:]])
+        return np.vstack([discs.reshape(-1, 4), self.boxes])
+
     def _obstacle_aabbs(self) -> np.ndarray:
         """Per obstacle (in ``_objects`` order): its AABB grown by the robot radius and padded, (K, 4) [m].
 
         The robot's AABB overlaps an obstacle's AABB exactly when its centre lies in this box.
         """
-        d = self.discs
-        discs = np.column_stack([d[:, :2] - d[:, 2:], d[:, :2] + d[:, 2:]])
-        aabbs = np.vstack([discs.reshape(-1, 4), self.boxes])
+        aabbs = self._obstacle_boxes
         pad = AABB_PAD * (1.0 + np.abs(aabbs))
         return aabbs + (self.robot_radius + pad) * np.array([-1.0, -1.0, 1.0, 1.0])
 

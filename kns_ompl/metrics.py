@@ -27,6 +27,7 @@ import numpy as np
 from .errors import PathError
 
 __all__ = [
+    "as_path",
     "TURN_TOLERANCE_DEG",
     "NOMINAL_SPEED",
     "SAFE_DISTANCE",
@@ -104,8 +105,8 @@ ClearanceFn = Callable[[np.ndarray], np.ndarray]
 # --------------------------------------------------------------------------
 
 
-def _as_path(path) -> np.ndarray:
-    """Return *path* as a float (N, d) array or raise PathError (a ValueError)."""
+def as_path(path) -> np.ndarray:
+    """Return *path* as a float (N, d) array, d >= 2, finite, or raise PathError (a ValueError)."""
     try:
         arr = np.asarray(path)
     except Exception as exc:  # ragged nested lists, etc.
@@ -189,7 +190,7 @@ def path_length(path) -> float:
     ValueError
         If *path* is not 2-D with d >= 2 or has non-finite coordinates.
     """
-    p = _as_path(path)
+    p = as_path(path)
     if len(p) < 2:
         return 0.0
     return float(np.linalg.norm(np.diff(p, axis=0), axis=1).sum())
@@ -197,7 +198,7 @@ def path_length(path) -> float:
 
 def waypoint_count(path) -> int:
     """Number of waypoints N (repeated points included), as int."""
-    return int(_as_path(path).shape[0])
+    return int(as_path(path).shape[0])
 
 
 # --------------------------------------------------------------------------
@@ -224,7 +225,7 @@ def turning_angles(path) -> np.ndarray:
     (max(0, n - 2),) ndarray
         Angles [deg], where n is the number of distinct consecutive waypoints.
     """
-    p = _distinct(_as_path(path))
+    p = _distinct(as_path(path))
     if len(p) < 3:
         return np.zeros(0)
     seg = np.diff(p, axis=0)
@@ -276,7 +277,7 @@ def sample_path(path, resolution: float) -> np.ndarray:
         ``M = 0`` for N = 0, ``M = 1`` for N = 1, otherwise ``M = 1 + sum n_k``.
         A repeated waypoint appears once per occurrence (zero spacing).
     """
-    p = _as_path(path)
+    p = as_path(path)
     res = _positive(resolution, "resolution")
     if len(p) < 2:
         return p.copy()
@@ -420,7 +421,7 @@ def menger_curvatures(path) -> np.ndarray:
     (max(0, n - 2),) ndarray
         n = number of distinct consecutive waypoints.
     """
-    p = _distinct(_as_path(path))
+    p = _distinct(as_path(path))
     if len(p) < 3:
         return np.zeros(0)
     seg = np.diff(p, axis=0)
@@ -484,7 +485,7 @@ def jerk(path, speed: float = NOMINAL_SPEED) -> float:
         before the start or after the goal).
     """
     v = _positive(speed, "speed")
-    p = _distinct(_as_path(path))
+    p = _distinct(as_path(path))
     if len(p) < 4:
         return 0.0
     seg = np.diff(p, axis=0)
@@ -694,6 +695,7 @@ def path_measures(
     risk_distance: float = RISK_DISTANCE,
     safe_distance: float = SAFE_DISTANCE,
     exact_min: Callable[[np.ndarray, np.ndarray], float] | None = None,
+    exact_min_clearance: float | None = None,
 ) -> dict:
     """All measures of one path, sampling clearance once.
 
@@ -702,6 +704,12 @@ def path_measures(
     stand-in for a slower exact one (e.g. planar formulas for FCL): the mean
     and the risk use ``clearance_fn``, the minimum, safety score and
     ``valid`` use ``exact_min``.
+
+    ``exact_min_clearance`` [m], optional, is the path's minimum clearance
+    when the caller knows it exactly (over every point of every segment, e.g.
+    :meth:`kns_ompl.collision.World.path_check`); it then replaces the sampled
+    minimum (and ``exact_min``) for ``min_clearance``, ``safety_score`` and
+    ``valid``.
 
     Returns
     -------
@@ -713,7 +721,7 @@ def path_measures(
         [0-1] (floats) and ``valid`` (bool). Never NaN; the clearances are
         ``+inf`` only for an empty path or an obstacle-free ``clearance_fn``.
     """
-    p = _as_path(path)
+    p = as_path(path)
     tol = _nonnegative(tolerance_deg, "tolerance_deg")
     v = _positive(speed, "speed")
     dr = _positive(risk_distance, "risk_distance")
@@ -723,7 +731,9 @@ def path_measures(
     weights = _arc_weights(pts)
     kappa = menger_curvatures(p)
     cmin = float(c.min()) if c.size else float("inf")
-    if exact_min is not None and c.size:
+    if exact_min_clearance is not None:
+        cmin = float(exact_min_clearance)
+    elif exact_min is not None and c.size:
         cmin = float(exact_min(pts, c))
     cmean = _weighted_mean(c, weights) if c.size else float("inf")
     return {

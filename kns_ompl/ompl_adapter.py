@@ -3,7 +3,7 @@
 - :class:`FclStateValidityChecker`: an ``ompl.base.StateValidityChecker`` over a
   :class:`~kns_ompl.collision.World`, with a real (FCL) clearance.
 - :func:`make_problem`: scenario -> ``og.SimpleSetup`` with bounds, checker,
-  motion-checking resolution, start and goal.
+  exact motion validator (or OMPL's sampled one), start and goal.
 - Conversions between states / ``PathGeometric`` and numpy arrays.
 - :func:`goal_point`: the goal state of a problem definition, for planners that
   steer towards a point.
@@ -19,13 +19,15 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from .collision import World
-from .errors import PathError
+from .errors import ConfigError, PathError
+from .motion_validator import ExactMotionValidator
 from .scenario import Scenario
 
 __all__ = [
     "FclStateValidityChecker",
     "OmplProblem",
     "make_problem",
+    "MOTION_CHECKS",
     "make_space",
     "state_to_array",
     "array_to_state",
@@ -95,6 +97,8 @@ class OmplProblem:
     world: World
     setup: og.SimpleSetup
     checker: FclStateValidityChecker
+    #: The exact motion validator set on ``si``; None with ``motion="sampled"`` (OMPL's own).
+    motion_validator: ExactMotionValidator | None = None
 
     @property
     def si(self) -> ob.SpaceInformation:
@@ -121,14 +125,38 @@ def make_space(bounds) -> ob.RealVectorStateSpace:
     return space
 
 
-def make_problem(scenario: Scenario, world: World | None = None) -> OmplProblem:
+#: Motion checks :func:`make_problem` can set: ``"exact"`` (swept capsule, the default) or
+#: ``"sampled"`` (OMPL's ``DiscreteMotionValidator`` at ``world.resolution``).
+MOTION_CHECKS = ("exact", "sampled")
+
+
+def make_problem(scenario: Scenario, world: World | None = None, motion: str = "exact") -> OmplProblem:
     """Build the OMPL ``SimpleSetup`` for ``scenario``.
 
-    The state space is R^2 within the scenario bounds; validity is the FCL
-    world; OMPL's motion-checking resolution is set so that consecutive checked
-    states are at most ``world.resolution`` metres apart; the goal region is a
-    disc of ``scenario.goal_tolerance`` around the goal.
+    The state space is R^2 within the scenario bounds; state validity is the
+    FCL world; the goal region is a disc of ``scenario.goal_tolerance`` around
+    the goal.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    world : World, optional
+        Default ``World.from_scenario(scenario)``.
+    motion : {"exact", "sampled"}
+        ``"exact"`` (default): an :class:`~kns_ompl.motion_validator.ExactMotionValidator`
+        over ``world``, so every ``si.checkMotion`` (planners, ``PathSimplifier``,
+        ``PathGeometric.check``) tests the whole swept disc. ``"sampled"``: OMPL's
+        ``DiscreteMotionValidator``, states at most ``world.resolution`` apart
+        (may clip an obstacle between them; for comparison). Either way the
+        state-checking resolution is set to ``world.resolution``.
+
+    Raises
+    ------
+    ConfigError
+        For another ``motion``.
     """
+    if motion not in MOTION_CHECKS:
+        raise ConfigError(f"motion check must be one of {', '.join(MOTION_CHECKS)}, got {motion!r}")
     world = world or World.from_scenario(scenario)
     space = make_space(scenario.bounds)
     setup = og.SimpleSetup(space)
@@ -136,10 +164,14 @@ def make_problem(scenario: Scenario, world: World | None = None) -> OmplProblem:
     checker = FclStateValidityChecker(si, world)
     setup.setStateValidityChecker(checker)
     si.setStateValidityCheckingResolution(world.resolution / space.getMaximumExtent())
+    validator = None
+    if motion == "exact":
+        validator = ExactMotionValidator(si, world)
+        si.setMotionValidator(validator)
     setup.setStartAndGoalStates(array_to_state(space, scenario.start), array_to_state(space, scenario.goal),
                                 scenario.goal_tolerance)
     setup.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
-    return OmplProblem(scenario, world, setup, checker)
+    return OmplProblem(scenario, world, setup, checker, validator)
 
 
 def state_to_array(state, dim: int = 2) -> np.ndarray:

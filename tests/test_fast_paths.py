@@ -190,7 +190,7 @@ def test_world_queries_equal_fcl_manager(name):
         np.testing.assert_allclose(got[collide], np.minimum(depth[collide], 0.0), rtol=0, atol=1e-12)
 
 
-def test_path_valid_equals_segment_by_segment():
+def test_sampled_path_valid_equals_segment_by_segment():
     world = _worlds()["discs+boxes"]
     rng = np.random.default_rng(62)
     for _ in range(60):
@@ -198,5 +198,5 @@ def test_path_valid_equals_segment_by_segment():
         samples = np.vstack([world.sample_segment(a, b) for a, b in zip(path[:-1], path[1:])])
         np.testing.assert_array_equal(world.sample_path(path), samples)
         for res in (None, 0.05):
-            expected = all(world.motion_valid(a, b, res) for a, b in zip(path[:-1], path[1:]))
-            assert world.path_valid(path, res) == expected
+            expected = all(world.sampled_motion_valid(a, b, res) for a, b in zip(path[:-1], path[1:]))
+            assert world.sampled_path_valid(path, res) == expected

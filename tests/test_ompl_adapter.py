@@ -78,7 +78,7 @@ def test_seed_makes_sampling_planners_repeatable():
 def test_check_path_equals_ompl_check(name):
     from kns_ompl.ompl_adapter import check_path, mean_state_clearance
 
-    problem = make_problem(load_scenario(name))
+    problem = make_problem(load_scenario(name), motion="sampled")  # check_path emulates OMPL's sampled check
     space, rng = problem.space, np.random.default_rng(4)
     lo, hi = problem.scenario.bounds
     verdicts = set()
@@ -96,7 +96,6 @@ def test_check_path_equals_ompl_check(name):
         strict = path.check()
         space.setValidSegmentCountFactor(factor)
         assert check_path(problem.world, space, pts, 4 * factor) == strict
-        assert problem.world.min_clearance(pts) == problem.world.clearances(pts).min()
         assert mean_state_clearance(problem.world, pts) == path.clearance()  # OMPL averages
         verdicts.add(strict)
     assert verdicts == {True, False}

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import sys
 
-from ..metrics import min_clearance
 from ..planning import plan
 from ._common import (add_planning_arguments, check_output_file, check_time_limit, no_exact_solution_message,
                       parse_assignments, print_json)
@@ -23,9 +22,7 @@ def run(args) -> int:
     plot_file = check_output_file(args.plot)
     params = parse_assignments(args.param)
     result, problem = plan(args.scenario, args.planner, params, args.time, args.seed)
-    world = problem.world
-    valid = bool(result.solved and world.path_valid(result.path))
-    clearance = min_clearance(result.path, world.clearances, world.resolution) if result.solved else None
+    valid, clearance = problem.world.path_check(result.path) if result.solved else (False, None)
     record = {
         "scenario": result.scenario, "planner": args.planner, "planner_name": result.planner_name,
         "status": result.status, "exact": result.exact, "length": result.length,

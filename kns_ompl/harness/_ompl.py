@@ -23,7 +23,8 @@ import numpy as np
 from ompl import base as ob
 from ompl import util as ou
 
-from ..ompl_adapter import OmplProblem, check_path, mean_state_clearance, path_to_array
+from ..ompl_adapter import OmplProblem, mean_state_clearance, path_to_array
+from ..postprocess.evaluate import solution_properties
 
 __all__ = ["CRASH", "status_names", "process_memory", "MemoryWatchdog", "plan_run", "planner_settings",
            "setup_text", "messages_to"]
@@ -161,8 +162,8 @@ def plan_run(problem: OmplProblem, planner: ob.Planner, time_limit: float, memor
     pdef = setup.getProblemDefinition()
     path = setup.getSolutionPath()
     waypoints = path_to_array(path, si.getStateDimension())
-    space, world = problem.space, problem.world
-    # check() and clearance() on the array: the same states and values as OMPL's per-state callbacks
+    world = problem.world
+    # clearance() on the array: the same states and values as OMPL's per-state callbacks
     props.update({
         "approximate solution BOOLEAN": pdef.hasApproximateSolution(),
         "solution difference REAL": pdef.getSolutionDifference(),
@@ -170,10 +171,8 @@ def plan_run(problem: OmplProblem, planner: ob.Planner, time_limit: float, memor
         "solution smoothness REAL": path.smoothness(),
         "solution clearance REAL": mean_state_clearance(world, waypoints),
         "solution segments INTEGER": path.getStateCount() - 1,
-        "correct solution BOOLEAN": check_path(world, space, waypoints),
-        "correct solution strict BOOLEAN": check_path(world, space, waypoints,
-                                                      4 * space.getValidSegmentCountFactor()),
     })
+    props.update(solution_properties(waypoints, world))  # the exact check: same verdict as the post-processors'
     return props, waypoints, None
 
 

@@ -36,8 +36,9 @@ BASE_PROPERTIES = {
     "solution smoothness REAL": "PathGeometric.smoothness of the raw path",
     "solution clearance REAL": "PathGeometric.clearance: mean clearance of the raw path's states [m]",
     "solution segments INTEGER": "raw path states - 1",
-    "correct solution BOOLEAN": "PathGeometric.check of the raw path",
-    "correct solution strict BOOLEAN": "PathGeometric.check with 4x the valid segment count factor",
+    "correct solution BOOLEAN": "PathGeometric.check of the raw path under the exact motion validator",
+    "correct solution strict BOOLEAN": "the strict PathGeometric.check (4x segment count factor): the same "
+                                       "answer under the exact motion validator",
     "memory limit reached BOOLEAN": "planning was stopped by the memory limit",
     "run index INTEGER": "run number within its planner and experiment, from 0",
     "seed INTEGER": "OMPL seed of this run",

@@ -5,7 +5,11 @@ optionally, the OMPL ``SpaceInformation`` of the same problem. Motion checks
 go through ``SpaceInformation.checkMotion`` when it is available (so they are
 exactly OMPL's), otherwise through the world; :meth:`inflated` gives a checker
 whose obstacles are grown by a margin (always through the world, since OMPL's
-checker cannot grow them).
+checker cannot grow them; the world caches one grown copy per margin).
+
+A checker is always ready: given a ``SpaceInformation`` that is not set up
+yet, it sets it up, since before ``setup()`` OMPL's default (sampled) motion
+validator checks only the end state of each motion.
 """
 
 from __future__ import annotations
@@ -31,6 +35,8 @@ class PathChecker:
     def __init__(self, world: World | None = None, si=None):
         if world is None and si is not None:
             world = getattr(si.getStateValidityChecker(), "world", None)
+        if si is not None and not si.isSetup():
+            si.setup()  # before setup(), OMPL's DiscreteMotionValidator checks only end states
         self.world = world
         self.si = si
 
