@@ -27,6 +27,7 @@ import numpy as np
 from .errors import PathError
 
 __all__ = [
+    "as_path",
     "TURN_TOLERANCE_DEG",
     "NOMINAL_SPEED",
     "SAFE_DISTANCE",
@@ -106,8 +107,8 @@ ClearanceFn = Callable[[np.ndarray], np.ndarray]
 # --------------------------------------------------------------------------
 
 
-def _as_path(path) -> np.ndarray:
-    """Return *path* as a float (N, d) array or raise PathError (a ValueError)."""
+def as_path(path) -> np.ndarray:
+    """Return *path* as a float (N, d) array, d >= 2, finite, or raise PathError (a ValueError)."""
     try:
         arr = np.asarray(path)
     except Exception as exc:  # ragged nested lists, etc.
@@ -191,7 +192,7 @@ def path_length(path) -> float:
     ValueError
         If *path* is not 2-D with d >= 2 or has non-finite coordinates.
     """
-    p = _as_path(path)
+    p = as_path(path)
     if len(p) < 2:
         return 0.0
     return float(np.linalg.norm(np.diff(p, axis=0), axis=1).sum())
@@ -199,7 +200,7 @@ def path_length(path) -> float:
 
 def waypoint_count(path) -> int:
     """Number of waypoints N (repeated points included), as int."""
-    return int(_as_path(path).shape[0])
+    return int(as_path(path).shape[0])
 
 
 # --------------------------------------------------------------------------
@@ -226,7 +227,7 @@ def turning_angles(path) -> np.ndarray:
     (max(0, n - 2),) ndarray
         Angles [deg], where n is the number of distinct consecutive waypoints.
     """
-    p = _distinct(_as_path(path))
+    p = _distinct(as_path(path))
     if len(p) < 3:
         return np.zeros(0)
     seg = np.diff(p, axis=0)
@@ -278,7 +279,7 @@ def sample_path(path, resolution: float) -> np.ndarray:
         ``M = 0`` for N = 0, ``M = 1`` for N = 1, otherwise ``M = 1 + sum n_k``.
         A repeated waypoint appears once per occurrence (zero spacing).
     """
-    p = _as_path(path)
+    p = as_path(path)
     res = _positive(resolution, "resolution")
     if len(p) < 2:
         return p.copy()
@@ -422,7 +423,7 @@ def menger_curvatures(path) -> np.ndarray:
     (max(0, n - 2),) ndarray
         n = number of distinct consecutive waypoints.
     """
-    p = _distinct(_as_path(path))
+    p = _distinct(as_path(path))
     if len(p) < 3:
         return np.zeros(0)
     seg = np.diff(p, axis=0)
@@ -486,7 +487,7 @@ def jerk(path, speed: float = NOMINAL_SPEED) -> float:
         before the start or after the goal).
     """
     v = _positive(speed, "speed")
-    p = _distinct(_as_path(path))
+    p = _distinct(as_path(path))
     if len(p) < 4:
         return 0.0
     seg = np.diff(p, axis=0)
@@ -696,6 +697,7 @@ def path_measures(
     risk_distance: float = RISK_DISTANCE,
     safe_distance: float = SAFE_DISTANCE,
     exact_min: Callable[[np.ndarray, np.ndarray], float] | None = None,
+    exact_min_clearance: float | None = None,
 ) -> dict:
     """All measures of one path, sampling clearance once.
 
@@ -704,6 +706,12 @@ def path_measures(
     stand-in for a slower exact one (e.g. planar formulas for FCL): the mean
     and the risk use ``clearance_fn``, the minimum, safety score and
     ``valid`` use ``exact_min``.
+
+    ``exact_min_clearance`` [m], optional, is the path's minimum clearance
+    when the caller knows it exactly (over every point of every segment, e.g.
+    :meth:`kns_ompl.collision.World.path_check`); it then replaces the sampled
+    minimum (and ``exact_min``) for ``min_clearance``, ``safety_score`` and
+    ``valid``.
 
     Returns
     -------
@@ -715,11 +723,12 @@ def path_measures(
         [0-1] (floats) and ``valid`` (bool). Never NaN; the clearances are
         ``+inf`` only for an empty path or an obstacle-free ``clearance_fn``.
     """
-    p = _as_path(path)
+    p = as_path(path)
     pts = sample_path(p, resolution)
     c = _eval_clearance(pts, clearance_fn)
     clearance = clearance_summary(c, _arc_weights(pts), risk_distance=risk_distance, safe_distance=safe_distance,
-                                  exact_min=(lambda cc: exact_min(pts, cc)) if exact_min is not None else None)
+                                  exact_min=(lambda cc: exact_min(pts, cc)) if exact_min is not None else None,
+                                  min_clearance=exact_min_clearance)
     return {"length": path_length(p), "waypoints": waypoint_count(p),
             **shape_measures(p, speed=speed, tolerance_deg=tolerance_deg), **clearance,
             "valid": bool(c.size > 0 and clearance["min_clearance"] > 0.0)}
@@ -731,7 +740,7 @@ def shape_measures(path, *, speed: float = NOMINAL_SPEED, tolerance_deg: float =
     ``path`` is an (N, d) array, d >= 2 (for a state path, its position
     part). Same values as in :func:`path_measures`.
     """
-    p = _as_path(path)
+    p = as_path(path)
     tol = _nonnegative(tolerance_deg, "tolerance_deg")
     v = _positive(speed, "speed")
     kappa = menger_curvatures(p)
@@ -740,7 +749,8 @@ def shape_measures(path, *, speed: float = NOMINAL_SPEED, tolerance_deg: float =
 
 
 def clearance_summary(clearance, weights=None, *, risk_distance: float = RISK_DISTANCE,
-                      safe_distance: float = SAFE_DISTANCE, exact_min: Callable | None = None) -> dict:
+                      safe_distance: float = SAFE_DISTANCE, exact_min: Callable | None = None,
+                      min_clearance: float | None = None) -> dict:
     """Clearance measures of sampled clearances: min and mean clearance [m], collision risk, safety score.
 
     Parameters
@@ -751,7 +761,10 @@ def clearance_summary(clearance, weights=None, *, risk_distance: float = RISK_DI
         Weights of the samples in the mean and the risk (default uniform).
     exact_min : callable, optional
         ``exact_min(clearance) -> float`` replaces the minimum (and so the
-        safety score), see :func:`path_measures`.
+        safety score) when there are samples, see :func:`path_measures`.
+    min_clearance : float, optional
+        The exact minimum [m], when known; replaces both (``exact_min_clearance``
+        of :func:`path_measures`).
 
     Returns
     -------
@@ -764,7 +777,9 @@ def clearance_summary(clearance, weights=None, *, risk_distance: float = RISK_DI
     ds = _positive(safe_distance, "safe_distance")
     w = np.ones(c.size) if weights is None else np.asarray(weights, dtype=float)
     cmin = float(c.min()) if c.size else float("inf")
-    if exact_min is not None and c.size:
+    if min_clearance is not None:
+        cmin = float(min_clearance)
+    elif exact_min is not None and c.size:
         cmin = float(exact_min(c))
     return {"min_clearance": cmin, "mean_clearance": _weighted_mean(c, w) if c.size else float("inf"),
             "collision_risk": _risk_from_clearance(c, w, dr), "safety_score": _safety_from_min(cmin, ds)}

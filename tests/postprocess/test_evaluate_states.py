@@ -20,7 +20,8 @@ def test_planar_scenario_matches_the_array_measures(se07_plans):
     want = evaluate(raw, problem.world)
     for key in ("length", "waypoints", "turns", "curvature", "max_curvature", "jerk", "valid", "safety_score"):
         assert got[key] == pytest.approx(want[key], rel=1e-12), key
-    assert got["min_clearance"] == pytest.approx(want["min_clearance"], abs=1e-3)  # OMPL's states vs 0.05 m samples
+    # the minimum over OMPL's checked states, never below the exact minimum over the swept disc
+    assert want["min_clearance"] <= got["min_clearance"] <= want["min_clearance"] + 5e-3
 
 
 def _se2(checker_factory):
