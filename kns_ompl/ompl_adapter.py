@@ -258,12 +258,17 @@ class SpaceLayout:
     euclidean : bool
         True for a ``RealVectorStateSpace``: the reals are the whole state
         and its metric is Euclidean on them.
+    straight : bool
+        True when the space's ``interpolate`` moves the position part along a
+        straight segment (R^n, SE(2), SE(3) and compounds of real-vector and
+        rotation spaces); False for Dubins and Reeds-Shepp (car curves).
     """
 
     type_name: str
     reals: int
     position: tuple
     euclidean: bool
+    straight: bool = True
 
     def columns(self, coords: str) -> tuple:
         """Indices of the reals shown by the coordinate view ``coords`` (:data:`COORDS`)."""
@@ -288,7 +293,14 @@ def space_layout(space: ob.StateSpace) -> SpaceLayout:
         raise PathError(f"state space {type_name} ({space.getName()}): it has no real coordinates, "
                         "so paths on it cannot be post-processed")
     return SpaceLayout(type_name, reals, tuple(position) or tuple(range(reals)),
-                       isinstance(space, ob.RealVectorStateSpace))
+                       isinstance(space, ob.RealVectorStateSpace), not _curved(space))
+
+
+def _curved(space) -> bool:
+    """True when ``space`` or one of its subspaces interpolates along curves (Dubins, Reeds-Shepp)."""
+    if isinstance(space, (ob.DubinsStateSpace, ob.ReedsSheppStateSpace)):
+        return True
+    return space.isCompound() and any(_curved(space.getSubspace(i)) for i in range(space.getSubspaceCount()))
 
 
 def _layout(space, offset: int) -> tuple[int, list]:

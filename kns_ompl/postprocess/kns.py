@@ -22,9 +22,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import ConfigError
 from ..ompl_adapter import COORDS
 from ._checker import PathChecker
-from ._path import StatePath, accepts_arrays, kernel_coords
+from ._path import ArrayPath, StatePath, accepts_arrays, kernel_coords
 from ._kns_kernel import DEFAULT_THRESHOLD_DEG, RULES, THRESHOLD_RANGE_DEG, kns_mask
 from ._registry import Param, register
 
@@ -109,7 +110,8 @@ def kns_safe(path: StatePath, checker: PathChecker, threshold: float = DEFAULT_T
         ``checker.inflated(margin)`` on the position coordinates (obstacles
         grown by ``margin``, needs the checker's planar world). It
         constrains only the shortcuts this function creates; input segments
-        closer than ``margin`` are kept as they are.
+        closer than ``margin`` are kept as they are. Refused (``ConfigError``)
+        on Dubins / Reeds-Shepp spaces, whose motions are curves.
     coords : {"position", "reals"}
         The view the turning angles are computed on.
 
@@ -121,6 +123,9 @@ def kns_safe(path: StatePath, checker: PathChecker, threshold: float = DEFAULT_T
     """
     p = kernel_coords(path, coords)
     if margin > 0:
+        if not isinstance(path, ArrayPath) and not path.layout.straight:
+            raise ConfigError(f"post-processor kns-safe: margin checks shortcuts as straight segments, but "
+                              f"{path.layout.type_name} moves along curves; use margin=0")
         shortcut, position = checker.inflated(margin), path.coords("position")
 
         def valid(i, j):

@@ -44,6 +44,7 @@ def test_layouts_follow_the_documented_rule():
         layout = space_layout(space)
         assert (layout.reals, layout.position) == (reals, position)
     assert space_layout(ob.RealVectorStateSpace(3)).euclidean and not space_layout(ob.SE2StateSpace()).euclidean
+    assert space_layout(ob.SE2StateSpace()).straight and not space_layout(ob.DubinsStateSpace(0.5)).straight
 
 
 def test_state_path_coords_and_selection_keep_the_original_states():

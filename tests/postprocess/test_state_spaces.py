@@ -17,6 +17,7 @@ from ompl import control as oc
 from ompl import geometric as og
 from ompl import tools as ot
 
+from kns_ompl.errors import ConfigError
 from kns_ompl.ompl_adapter import seed_ompl
 from kns_ompl.postprocess import PathChecker, StatePath, names, postprocess_solution, process_path, wrapped_allocator
 
@@ -283,3 +284,9 @@ def test_benchmark_survives_an_unsupported_space(tmp_path, monkeypatch):
     bench = ot.Benchmark(ss, "discrete")
     bench.addPlannerAllocator(wrapped_allocator("rrtconnect", "kns"))
     assert [r[:2] for r in benchmark_rows(bench, tmp_path, 0.5, 1)] == [("geometric_RRTConnect_kns", 0)]
+
+
+def test_margin_is_refused_on_car_curves(solved):
+    _, _, si, path = _get(solved, "dubins")
+    with pytest.raises(ConfigError, match="DubinsStateSpace moves along curves"):
+        process_path(path, "kns-safe:margin=0.1", PathChecker(None, si))
