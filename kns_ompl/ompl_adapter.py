@@ -188,11 +188,22 @@ def state_to_array(state, dim: int = 2) -> np.ndarray:
 
 
 def array_to_state(space: ob.StateSpace, q) -> ob.State:
-    """A newly allocated state of ``space`` holding the coordinates ``q``."""
+    """A newly allocated state of the R^n ``space`` holding the coordinates ``q``.
+
+    Raises :class:`PathError` naming the space type for any other space
+    (arrays are R^n waypoints; other spaces keep their states).
+    """
+    _require_rn(space)
     state = space.allocState()
     for i, value in enumerate(np.asarray(q, dtype=float).ravel()):
         state[i] = float(value)
     return state
+
+
+def _require_rn(space) -> None:
+    if not isinstance(space, ob.RealVectorStateSpace):
+        raise PathError(f"waypoint arrays are R^n coordinates, but the state space is {type(space).__name__}; "
+                        "post-process its PathGeometric (process_path) instead")
 
 
 def path_to_array(path: og.PathGeometric, dim: int = 2) -> np.ndarray:
@@ -209,11 +220,12 @@ def path_to_array(path: og.PathGeometric, dim: int = 2) -> np.ndarray:
 def array_to_path(si: ob.SpaceInformation, waypoints) -> og.PathGeometric:
     """A new ``PathGeometric`` on ``si`` through the rows of ``waypoints`` (N, d).
 
-    Raises :class:`PathError` for a wrongly shaped array or non-finite values.
+    Raises :class:`PathError` for a space other than R^n, a wrongly shaped array or non-finite values.
     """
+    space = si.getStateSpace()
+    _require_rn(space)
     arr = as_waypoints(waypoints, si.getStateDimension())
     path = og.PathGeometric(si)
-    space = si.getStateSpace()
     for q in arr:
         path.append(array_to_state(space, q))
     return path

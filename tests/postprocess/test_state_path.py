@@ -112,3 +112,11 @@ def test_array_plugins_run_on_rn_only_and_margin_needs_a_world(monkeypatch):
     with pytest.raises(ConfigError, match="collision world"):
         process_path(path, "kns-safe:margin=0.5", PathChecker(None, si))
     assert apply("test-ends", np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 1.0]])).tolist() == [[0, 0], [2, 1]]
+
+
+def test_arrays_with_a_non_rn_space_get_one_error_naming_it():
+    si, _ = _se3_path([(0, 0, 0), (1, 0, 0)], QUATS[:2])
+    arr = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 1.0, 0.0]])
+    for name in ("kns-safe", "ompl-reduce"):
+        with pytest.raises(PathError, match="SE3StateSpace.*process_path"):
+            apply(name, arr, PathChecker(None, si))
