@@ -207,8 +207,15 @@ def _require_rn(space) -> None:
 
 
 def path_to_array(path: og.PathGeometric, dim: int = 2) -> np.ndarray:
-    """Waypoints of ``path`` as an (N, dim) float array [m] (a copy)."""
+    """Waypoints of an R^n ``path`` as an (N, dim) float array [m] (a copy).
+
+    Raises :class:`PathError` naming the state type for a path of another
+    space (its coordinates: ``postprocess.StatePath.from_geometric(path, si).coords()``).
+    """
     n = path.getStateCount()
+    if n and not isinstance(path.getState(0), ob.RealVectorStateType):
+        raise PathError(f"path_to_array reads R^n paths, but the path holds {type(path.getState(0)).__name__} "
+                        "states; use kns_ompl.postprocess.StatePath.from_geometric(path, si).coords()")
     out = np.empty((n, dim), dtype=float)
     for i in range(n):
         s = path.getState(i)

@@ -120,3 +120,11 @@ def test_arrays_with_a_non_rn_space_get_one_error_naming_it():
     for name in ("kns-safe", "ompl-reduce"):
         with pytest.raises(PathError, match="SE3StateSpace.*process_path"):
             apply(name, arr, PathChecker(None, si))
+
+
+def test_path_to_array_names_a_non_rn_state_type():
+    from kns_ompl.ompl_adapter import path_to_array
+
+    _, path = _se3_path([(0, 0, 0), (1, 0, 0)], QUATS[:2])
+    with pytest.raises(PathError, match="SE3State states.*StatePath"):
+        path_to_array(path, 3)
