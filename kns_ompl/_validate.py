@@ -128,18 +128,20 @@ class Reader:
 
 
 def parse_value(text: str):
-    """``"3"`` -> 3, ``"0.5"`` -> 0.5, ``"true"`` -> True, anything else stays a string."""
+    """``"3"`` -> 3, ``"0.5"`` -> 0.5, ``"true"`` -> True, anything else stays a string.
+
+    ``"nan"`` and ``"inf"`` become floats; whoever knows the field rejects them
+    (a post-processor's :class:`~kns_ompl.postprocess.Param`, ``--param``), so the
+    message can name it.
+    """
     low = text.strip().lower()
     if low in ("true", "false"):
         return low == "true"
     for cast in (int, float):
         try:
-            value = cast(text)
+            return cast(text)
         except ValueError:
             continue
-        if isinstance(value, float) and not math.isfinite(value):
-            raise KnsError(f"value {text!r} is not a finite number")
-        return value
     return text
 
 

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -12,8 +14,10 @@ import numpy as np
 from .._validate import parse_value
 from ..errors import ConfigError
 
-__all__ = ["parse_value", "parse_assignments", "print_json", "check_output_file", "jsonable",
-           "add_planning_arguments", "check_time_limit", "no_exact_solution_message"]
+__all__ = ["parse_value", "parse_assignments", "print_json", "check_output_file", "check_output_dir", "jsonable",
+           "add_planning_arguments", "check_time_limit", "seed_argument", "no_exact_solution_message"]
+
+MAX_SEED = 2**64 - 1  # OMPL's seeds are unsigned 64-bit; 0 is not a seed (OMPL replaces it)
 
 
 def parse_assignments(items: list[str] | None, what: str = "--param") -> dict:
@@ -23,7 +27,10 @@ def parse_assignments(items: list[str] | None, what: str = "--param") -> dict:
         key, sep, value = item.partition("=")
         if not sep or not key.strip() or not value.strip():
             raise ConfigError(f"{what} {item!r}: expected NAME=VALUE")
-        out[key.strip()] = parse_value(value)
+        parsed = parse_value(value)
+        if isinstance(parsed, float) and not math.isfinite(parsed):
+            raise ConfigError(f"{what} {item!r}: {key.strip()} must be a finite number, got {value.strip()!r}")
+        out[key.strip()] = parsed
     return out
 
 
@@ -63,6 +70,37 @@ def check_output_file(path: str | None, suffixes=(".png", ".svg", ".pdf")) -> Pa
     return p
 
 
+def check_output_dir(path: str, flag: str = "--out") -> Path:
+    """Validate an output folder argument and create it; returns the Path.
+
+    Refused with one line: an empty path, an existing file, a folder that cannot be
+    created (a file on the way, no permission) or written to.
+    """
+    if not str(path).strip():
+        raise ConfigError(f"{flag} {path!r}: expected a folder path")
+    out = Path(path)
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f"{flag} {path!r} is a file, not a folder")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ConfigError(f"{flag} {path!r}: cannot create the folder: {exc.strerror or exc}") from None
+    if not os.access(out, os.W_OK | os.X_OK):
+        raise ConfigError(f"{flag} {path!r}: the folder is not writable")
+    return out
+
+
+def seed_argument(text: str) -> int:
+    """argparse type of ``--seed``: an integer in [1, 2**64 - 1] (OMPL's seed range)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    if not 1 <= value <= MAX_SEED:
+        raise argparse.ArgumentTypeError(f"must be between 1 and 2**64 - 1 (OMPL's seeds), got {value}")
+    return value
+
+
 def add_planning_arguments(p, plot_help: str = "draw obstacles, start, goal and the path") -> None:
     """The options shared by commands that plan once: scenario, planner, params, time, seed, plot."""
     from ..planners import planner_names
@@ -73,14 +111,14 @@ def add_planning_arguments(p, plot_help: str = "draw obstacles, start, goal and 
     p.add_argument("--param", action="append", metavar="NAME=VALUE",
                    help="planner parameter, repeatable (e.g. --param range=2.0)")
     p.add_argument("--time", type=float, default=5.0, metavar="SECONDS", help="planning time limit (default 5)")
-    p.add_argument("--seed", type=int, default=None,
+    p.add_argument("--seed", type=seed_argument, default=None,
                    help="seed for OMPL's random sampling (planners and randomised OMPL simplifiers)")
     p.add_argument("--plot", metavar="FILE.png", help=plot_help)
 
 
 def check_time_limit(seconds: float) -> float:
-    if not seconds > 0:
-        raise ConfigError(f"--time must be > 0, got {seconds}")
+    if not (seconds > 0 and math.isfinite(seconds)):
+        raise ConfigError(f"--time must be > 0 and finite, got {seconds}")
     return seconds
 
 

@@ -8,7 +8,8 @@ import os
 import sys
 from pathlib import Path
 
-from ..errors import ConfigError
+from ..errors import KnsError
+from ._common import check_output_dir
 
 
 def register(sub) -> None:
@@ -36,18 +37,30 @@ def register(sub) -> None:
 
 def run(args) -> int:
     from ..harness import load_config, make_executor, run_benchmark
+    from ..harness.benchmark import DB_FILE
+    from ..harness.db import check_database
+    from ..harness.executors import check_executor_options
+    from ..harness.lock import output_lock
     from ..harness.runner import CONSOLE_FILE
     from . import EXIT_INTERRUPTED
 
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise ConfigError(f"--out {args.out!r} is a file, not a folder")
     config = load_config(args.config)
+    check_executor_options(args.executor, jobs=args.jobs, scheduler=args.scheduler, workers=args.workers,
+                           connect_timeout=args.connect_timeout)
+    created = not Path(args.out).exists()
+    out = check_output_dir(args.out)
     try:
-        with _quiet_dask(args.executor != "local"), make_executor(
-                args.executor, jobs=args.jobs, scheduler=args.scheduler, workers=args.workers,
-                console=out / CONSOLE_FILE, connect_timeout=args.connect_timeout) as executor:
-            summary = run_benchmark(config, out, resume=args.resume, executor=executor)
+        with output_lock(out):  # before any worker or cluster starts
+            check_database(out / DB_FILE)
+            with _quiet_dask(args.executor != "local"), make_executor(
+                    args.executor, jobs=args.jobs, scheduler=args.scheduler, workers=args.workers,
+                    console=out / CONSOLE_FILE, connect_timeout=args.connect_timeout) as executor:
+                summary = run_benchmark(config, out, resume=args.resume, executor=executor)
+    except KnsError:
+        if created:  # refused before anything was written: leave no empty folder behind
+            with contextlib.suppress(OSError):
+                out.rmdir()
+        raise
     except KeyboardInterrupt:
         print(f"kns-ompl bench: interrupted; the finished runs are in {out / 'benchmark.db'}; "
               f"run again with --resume to finish", file=sys.stderr)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ._common import print_json
+from ._common import check_output_dir, print_json
 
 
 def register(sub) -> None:
@@ -22,7 +22,7 @@ def run(args) -> int:
     from ..harness import format_table, plot_report, summarize
 
     rows = summarize(args.db)
-    out = Path(args.out) if args.out else Path(args.db).resolve().parent
+    out = check_output_dir(args.out) if args.out is not None else Path(args.db).resolve().parent
     pngs = plot_report(args.db, out)
     if args.json:
         print_json(rows)

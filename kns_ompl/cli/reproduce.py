@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
-from ._common import print_json
+from ._common import check_output_dir, print_json
 
 DEFAULT_OUT = "reproduction"
 
@@ -24,23 +22,10 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
-def _check_out_dir(path: str) -> Path:
-    from ..errors import ConfigError
-
-    out = Path(path)
-    if out.exists() and not out.is_dir():
-        raise ConfigError(f"--out {path!r} is a file, not a folder")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise ConfigError(f"--out {path!r}: cannot create the folder: {exc.strerror}") from None
-    return out
-
-
 def run(args) -> int:
     from ..reproduction import reproduce
 
-    out = _check_out_dir(args.out)
+    out = check_output_dir(args.out)
     results = reproduce(out, progress=True, validate=args.validate)
     rows = [r for r in results["table7"] if r["in_table7"]]
     claims = results["claims"]

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..errors import ConfigError
+from ._common import check_output_dir
 
 
 def register(sub) -> None:
@@ -42,8 +43,7 @@ def run(args) -> int:
         raise ConfigError(f"--count must be >= 1, got {args.count}")
     if args.seed < 0:
         raise ConfigError(f"--seed must be >= 0, got {args.seed}")
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
+    if Path(args.out).exists() and not Path(args.out).is_dir():
         raise ConfigError(f"--out {args.out!r} is a file, not a folder")
     b = args.bounds
     try:
@@ -52,6 +52,7 @@ def run(args) -> int:
                                  robot_radius=args.robot_radius)
     except WorldOptionError as exc:
         raise ConfigError(f"--{exc.field.replace('_', '-')}: {exc.problem}") from None
+    out = check_output_dir(args.out)
     paths = write_worlds(worlds, out)
     obstacles = sum(w.obstacle_count for w in worlds)
     print(f"{len(paths)} worlds ({obstacles} obstacles) -> {out}: {paths[0].name} ... {paths[-1].name}")

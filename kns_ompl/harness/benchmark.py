@@ -21,7 +21,8 @@ from pathlib import Path
 
 from ..ompl_adapter import make_problem, ompl_version
 from .config import BenchmarkConfig
-from .db import BenchmarkDB, ExperimentRecord, PlannerRecord, parse_settings
+from .db import BenchmarkDB, ExperimentRecord, PlannerRecord, check_database, parse_settings
+from .lock import output_lock
 from .logfile import block_text, format_log, log_name, write_log
 from .progress import Progress
 from .runner import CONSOLE_FILE, LocalExecutor, Task, build_planner, derive_seed
@@ -195,13 +196,15 @@ def run_benchmark(config: BenchmarkConfig, out_dir, jobs: int = 1, resume: bool 
     t0 = time.perf_counter()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    executor = executor or LocalExecutor(jobs, console=out / CONSOLE_FILE)
-    with executor:
-        if hasattr(executor, "start"):
-            executor.start()  # workers get ready while the experiments are prepared
-        with messages_to(out / CONSOLE_FILE):
-            plans = plan_experiments(config)
-        summary = _run_plans(config, plans, out, resume, executor, progress)
+    with output_lock(out):  # one writer per folder: a second process fails here, before touching anything
+        check_database(out / DB_FILE)
+        executor = executor or LocalExecutor(jobs, console=out / CONSOLE_FILE)
+        with executor:
+            if hasattr(executor, "start"):
+                executor.start()  # workers get ready while the experiments are prepared
+            with messages_to(out / CONSOLE_FILE):
+                plans = plan_experiments(config)
+            summary = _run_plans(config, plans, out, resume, executor, progress)
     summary.seconds = time.perf_counter() - t0
     return summary
 

@@ -14,6 +14,7 @@ This module reads and writes SQLite only; it knows nothing about OMPL.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import re
 import sqlite3
@@ -21,7 +22,8 @@ from pathlib import Path
 
 from .properties import column_of, property_of
 
-__all__ = ["SCHEMA", "ExperimentRecord", "PlannerRecord", "BenchmarkDB", "settings_text", "parse_settings"]
+__all__ = ["SCHEMA", "ExperimentRecord", "PlannerRecord", "BenchmarkDB", "settings_text", "parse_settings",
+           "check_database"]
 
 #: ``readBenchmarkLog``'s CREATE statements, verbatim.
 SCHEMA = """CREATE TABLE IF NOT EXISTS experiments
@@ -105,6 +107,52 @@ def parse_settings(text: str | None) -> list[str]:
     return [line for line in (text or "").split("\n;") if line]
 
 
+#: Tables and columns a file must have to be a benchmark database we may add to.
+_REQUIRED = {"experiments": {"id", "name"}, "plannerConfigs": {"id", "name", "settings"},
+             "runs": {"id", "experimentid", "plannerid"}}
+
+
+def check_database(path) -> None:
+    """Refuse (one line, file untouched) an existing ``path`` that is not a benchmark database.
+
+    A missing or empty file is fine (it gets OMPL's schema). Refused: a folder, an
+    unreadable or corrupt file, and an SQLite database of another program (one
+    without OMPL's ``experiments``, ``plannerConfigs`` and ``runs`` tables).
+
+    Raises
+    ------
+    ConfigError
+    """
+    from ..errors import ConfigError
+
+    path = Path(path)
+    if not path.exists() and not path.is_symlink():
+        return
+    if path.is_dir():
+        raise ConfigError(f"{path} is a folder, not a benchmark database; move it away or give another --out")
+    try:
+        if path.stat().st_size == 0:
+            return
+        uri = f"{path.resolve().as_uri()}?mode=ro"
+        with contextlib.closing(sqlite3.connect(uri, uri=True, timeout=10.0)) as conn:
+            tables = {name: {row[1] for row in conn.execute(f"PRAGMA table_info({name})")}
+                      for (name,) in conn.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+            problems = [row[0] for row in conn.execute("PRAGMA quick_check(1)")]
+        if problems != ["ok"]:
+            raise sqlite3.DatabaseError(f"damaged: {problems[0]}")
+    except sqlite3.DatabaseError as exc:
+        raise ConfigError(f"{path}: not a benchmark database: it is not a readable SQLite file ({exc}); "
+                          "it was left untouched; move it away or give another --out") from None
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read: {exc.strerror}") from None
+    tables.pop("sqlite_sequence", None)
+    missing = [t for t, cols in _REQUIRED.items() if not cols <= tables.get(t, set())]
+    if tables and missing:
+        raise ConfigError(f"{path}: not a benchmark database: an SQLite file without OMPL's {', '.join(missing)} "
+                          f"table{'s' if len(missing) > 1 else ''} (it has: {', '.join(sorted(tables))}); it was "
+                          "left untouched; move it away or give another --out")
+
+
 class BenchmarkDB:
     """A Planner Arena database, opened for writing runs one by one and for reading them back.
 
@@ -126,6 +174,7 @@ class BenchmarkDB:
             self.conn = sqlite3.connect(f"{self.path.resolve().as_uri()}?mode=ro", uri=True, timeout=timeout,
                                         isolation_level=None)
             return
+        check_database(self.path)
         self.conn = sqlite3.connect(self.path, timeout=timeout, isolation_level=None)
         self.conn.execute("PRAGMA foreign_keys = ON")
         # A commit per run must be cheap: write-ahead log without a sync per commit. It survives a

@@ -34,7 +34,7 @@ from typing import Iterable, Iterator
 from ..errors import ConfigError, KnsError
 from .runner import LocalExecutor, Task, crashed_run, run_task
 
-__all__ = ["LocalExecutor", "DaskExecutor", "make_executor", "start_local_cluster", "EXECUTORS", "CLUSTER_CONFIG"]
+__all__ = ["LocalExecutor", "DaskExecutor", "make_executor", "check_executor_options", "start_local_cluster", "EXECUTORS", "CLUSTER_CONFIG"]
 
 EXECUTORS = ("local", "dask", "dask-local")
 INSTALL_HINT = "pip install 'kns-ompl[dask]'"
@@ -303,6 +303,18 @@ def make_executor(kind: str = "local", *, jobs: int | None = None, scheduler: st
         An unknown kind, options that do not go with it, an unreachable scheduler,
         or ``distributed`` not installed; one line.
     """
+    check_executor_options(kind, jobs=jobs, scheduler=scheduler, workers=workers, connect_timeout=connect_timeout)
+    cpus = os.cpu_count() or 1
+    if kind == "local":
+        return LocalExecutor(jobs or 1, console=console)
+    if kind == "dask":
+        return DaskExecutor(scheduler, console=console, connect_timeout=connect_timeout)
+    return DaskExecutor.local(workers or cpus, console=console, connect_timeout=connect_timeout)
+
+
+def check_executor_options(kind: str = "local", *, jobs: int | None = None, scheduler: str | None = None,
+                           workers: int | None = None, connect_timeout: float = DEFAULT_CONNECT_TIMEOUT) -> None:
+    """The checks of :func:`make_executor`'s options, without starting anything (:class:`ConfigError`)."""
     if kind not in EXECUTORS:
         raise ConfigError(f"unknown executor {kind!r}; valid: {', '.join(EXECUTORS)}")
     if scheduler is not None and kind != "dask":
@@ -321,10 +333,5 @@ def make_executor(kind: str = "local", *, jobs: int | None = None, scheduler: st
             raise ConfigError(f"{flag} must be >= 1, got {n}")
         if n is not None and n > 4 * cpus:
             raise ConfigError(f"{flag} {n} is more than 4x the {cpus} CPUs of this machine")
-    if kind == "local":
-        return LocalExecutor(jobs or 1, console=console)
-    if kind == "dask":
-        if scheduler is None:
-            raise ConfigError("--executor dask needs --scheduler tcp://HOST:PORT (or use --executor dask-local)")
-        return DaskExecutor(scheduler, console=console, connect_timeout=connect_timeout)
-    return DaskExecutor.local(workers or cpus, console=console, connect_timeout=connect_timeout)
+    if kind == "dask" and scheduler is None:
+        raise ConfigError("--executor dask needs --scheduler tcp://HOST:PORT (or use --executor dask-local)")
