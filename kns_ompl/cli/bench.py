@@ -67,6 +67,8 @@ def run(args) -> int:
         return EXIT_INTERRUPTED
     for e in summary.experiments:
         state = "resumed, " if e["resumed"] else ("new (nothing to resume), " if args.resume else "")
+        if e.get("repaired"):
+            state += f"removed {e['repaired']} surplus runs (duplicates or beyond the config), "
         log = f" -> {e['log']}" if e["log"] else ""
         print(f"{e['name']:<14} experiment {e['id']}: {state}{e['done']}/{e['runs']} runs{log}")
     skipped = f", {summary.skipped} already done" if summary.skipped else ""

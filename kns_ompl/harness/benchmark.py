@@ -44,6 +44,7 @@ class ExperimentPlan:
     planners: dict          # planner label -> PlannerRecord
     tasks: list             # every Task, in execution order
     done: set = dataclasses.field(default_factory=set)   # (planner label, run index) in the database
+    repaired: int = 0       # surplus runs (duplicates, beyond the config) that --resume deleted
 
     @property
     def pending(self) -> list:
@@ -58,7 +59,8 @@ class ExperimentPlan:
 class BenchmarkSummary:
     """What :func:`run_benchmark` did.
 
-    ``experiments``: ``[{"name", "id", "runs", "done", "resumed", "log"}]``; ``ran``: runs
+    ``experiments``: ``[{"name", "id", "runs", "done", "resumed", "repaired", "log"}]`` (``repaired``:
+    surplus runs ``--resume`` deleted: duplicates, or runs beyond the config); ``ran``: runs
     executed now; ``skipped``: runs found finished in the database (``--resume``);
     ``warnings``: ``{message: count}``; ``seconds``: wall-clock time.
     """
@@ -224,6 +226,10 @@ def _run_plans(config: BenchmarkConfig, plans: list, out: Path, resume: bool, ex
                 for rec in plan.planners.values():  # new runs join the planner rows of the earlier ones
                     rec.id = ids.get(rec.name)
                 names = {rec.name: label for label, rec in plan.planners.items()}
+                surplus = db.surplus_runs(found, {(plan.planners[t.planner.label].name, t.run) for t in plan.tasks})
+                if surplus:  # two writers or an older version left duplicates: keep each run's first row
+                    db.delete_runs(surplus)
+                    plan.repaired = len(surplus)
                 plan.done = {(names[n], i) for n, i in db.finished_runs(found) if n in names}
                 resumed.add(plan.name)
                 summary.skipped += len(plan.done)
@@ -251,7 +257,7 @@ def _run_plans(config: BenchmarkConfig, plans: list, out: Path, resume: bool, ex
         for plan in plans:
             summary.experiments.append({"name": plan.name, "id": plan.record.id, "runs": len(plan.tasks),
                                         "done": len(plan.done), "resumed": plan.name in resumed,
-                                        "log": logs.get(plan.name)})
+                                        "repaired": plan.repaired, "log": logs.get(plan.name)})
     return summary
 
 

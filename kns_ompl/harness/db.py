@@ -290,6 +290,31 @@ class BenchmarkDB:
             "ON plannerConfigs.id = runs.plannerid WHERE runs.experimentid = ?", (experiment_id,))
         return {(name, index) for name, index in rows}
 
+    def surplus_runs(self, experiment_id: int, wanted: set[tuple[str, int]]) -> list[int]:
+        """Ids of an experiment's runs beyond ``wanted`` ``{(planner name, run index)}``.
+
+        A run is surplus when an earlier row (lower id) has its planner and run
+        index (a duplicate), or when its planner and run index are not wanted
+        (an over-full experiment). The first row of each wanted key is kept.
+        """
+        if "run_index" not in self._columns("runs"):
+            return []
+        rows = self.conn.execute(
+            "SELECT runs.id, plannerConfigs.name, runs.run_index FROM runs JOIN plannerConfigs "
+            "ON plannerConfigs.id = runs.plannerid WHERE runs.experimentid = ? ORDER BY runs.id", (experiment_id,))
+        seen, surplus = set(), []
+        for run_id, name, index in rows:
+            if (name, index) in seen or (name, index) not in wanted:
+                surplus.append(run_id)
+            seen.add((name, index))
+        return surplus
+
+    def delete_runs(self, run_ids: list[int]) -> None:
+        """Delete runs (and their progress rows) by id, in one transaction."""
+        with self._transaction():
+            self.conn.executemany("DELETE FROM progress WHERE runid = ?", [(i,) for i in run_ids])
+            self.conn.executemany("DELETE FROM runs WHERE id = ?", [(i,) for i in run_ids])
+
     def planner_ids(self, experiment_id: int) -> dict[str, int]:
         """``{planner name: plannerConfigs id}`` of the planners with runs in an experiment."""
         rows = self.conn.execute(
