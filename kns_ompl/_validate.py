@@ -100,12 +100,13 @@ class Reader:
         return value
 
     def vector(self, data: Mapping, key: str, length: int, prefix: str = "",
-               default: Any = _MISSING) -> tuple[float, ...]:
+               default: Any = _MISSING, minimum: float | None = None,
+               maximum: float | None = None) -> tuple[float, ...]:
         value = self._get(data, key, prefix, default)
         where = self._where(prefix, key)
         if not isinstance(value, (list, tuple)) or len(value) != length:
             raise self.fail(where, f"expected a list of {length} numbers, got {_describe(value)}")
-        return tuple(self.check_number(v, f"{where}[{i}]") for i, v in enumerate(value))
+        return tuple(self.check_number(v, f"{where}[{i}]", minimum, maximum) for i, v in enumerate(value))
 
     def array(self, data: Mapping, key: str, prefix: str = "", default: Any = _MISSING) -> list:
         value = self._get(data, key, prefix, default)

@@ -19,7 +19,7 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from .collision import World
-from .errors import PathError
+from .errors import ConfigError, PathError
 from .scenario import Scenario
 
 __all__ = [
@@ -135,7 +135,9 @@ def make_problem(scenario: Scenario, world: World | None = None) -> OmplProblem:
     si = setup.getSpaceInformation()
     checker = FclStateValidityChecker(si, world)
     setup.setStateValidityChecker(checker)
-    si.setStateValidityCheckingResolution(world.resolution / space.getMaximumExtent())
+    # OMPL takes the spacing as a fraction of the extent in (0, 1); a spacing wider than half the
+    # world checks at half the extent (finer than asked, never coarser)
+    si.setStateValidityCheckingResolution(min(world.resolution / space.getMaximumExtent(), 0.5))
     setup.setStartAndGoalStates(array_to_state(space, scenario.start), array_to_state(space, scenario.goal),
                                 scenario.goal_tolerance)
     setup.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
@@ -262,6 +264,8 @@ def seed_ompl(seed: int) -> None:
     seed still takes effect (the same seed gives the same samples again), so
     the message is silenced here.
     """
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 1 <= seed <= 2**64 - 1:
+        raise ConfigError(f"seed must be an integer between 1 and 2**64 - 1 (OMPL's seeds), got {seed!r}")
     previous = ou.getLogLevel()
     ou.setLogLevel(ou.LOG_NONE)
     try:

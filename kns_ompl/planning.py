@@ -12,11 +12,12 @@ import time
 import numpy as np
 from ompl import base as ob
 
+from .errors import KnsError, PlanningError, ScenarioError
 from .ompl_adapter import OmplProblem, make_problem, path_to_array, seed_ompl
 from .planners import make_planner
 from .scenario import Scenario, load_scenario
 
-__all__ = ["PlanResult", "solve", "plan"]
+__all__ = ["PlanResult", "solve", "plan", "preflight", "check_scenario_planners"]
 
 
 @dataclasses.dataclass
@@ -53,14 +54,43 @@ class PlanResult:
         return float(np.hypot(*np.diff(self.path, axis=0).T).sum()) if len(self.path) > 1 else 0.0
 
 
+def check_scenario_planners(scenario: Scenario, si: ob.SpaceInformation) -> None:
+    """Build each planner of the scenario's ``[planners.NAME]`` tables with its parameters.
+
+    An unknown planner name or a bad parameter raises :class:`ScenarioError`
+    naming the scenario file and the table.
+    """
+    for name, params in scenario.planner_params.items():
+        try:
+            make_planner(name, si, **params)
+        except KnsError as exc:
+            raise ScenarioError(f"{scenario.path or scenario.name}: planners.{name}: {exc}") from None
+
+
+def preflight(scenario: Scenario, instance: ob.Planner) -> None:
+    """Refuse up front what ``instance`` cannot plan in time on ``scenario``: a grid APF map over its cell budget.
+
+    Raises :class:`PlanningError` naming the scenario file.
+    """
+    check_grid = getattr(instance, "check_grid", None)
+    if check_grid is None:
+        return
+    try:
+        check_grid(scenario.start, scenario.goal, scenario.discs, scenario.boxes)
+    except KnsError as exc:
+        raise PlanningError(f"{scenario.path or scenario.name}: {exc}") from None
+
+
 def solve(problem: OmplProblem, planner: str, params: dict | None = None, time_limit: float = 5.0) -> PlanResult:
     """Run planner ``planner`` (a registry name) on ``problem`` for at most ``time_limit`` seconds.
 
     Scenario-level planner parameters are applied first, then ``params``.
-    The problem's previous solutions are cleared first.
+    The problem's previous solutions are cleared first. A problem the planner
+    cannot take (:func:`preflight`) raises :class:`PlanningError` before planning.
     """
     merged = {**problem.scenario.params_for(planner), **(params or {})}
     instance = make_planner(planner, problem.si, **merged)
+    preflight(problem.scenario, instance)
     setup = problem.setup
     setup.clear()
     setup.setPlanner(instance)
@@ -81,9 +111,20 @@ def solve(problem: OmplProblem, planner: str, params: dict | None = None, time_l
 
 def plan(scenario: str | Scenario, planner: str = "grid-apf", params: dict | None = None,
          time_limit: float = 5.0, seed: int | None = None) -> tuple[PlanResult, OmplProblem]:
-    """Load ``scenario`` (name, path or :class:`Scenario`), set it up for OMPL and plan once."""
+    """Load ``scenario`` (name, path or :class:`Scenario`), set it up for OMPL and plan once.
+
+    ``time_limit`` [s] bounds the whole call: loading and set-up count against it,
+    and the planner gets what is left. A set-up that uses it all raises
+    :class:`PlanningError`.
+    """
+    t0 = time.perf_counter()
     if seed is not None:
         seed_ompl(seed)
     sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
     problem = make_problem(sc)
-    return solve(problem, planner, params, time_limit), problem
+    check_scenario_planners(sc, problem.si)
+    elapsed = time.perf_counter() - t0
+    if elapsed >= time_limit:
+        raise PlanningError(f"{sc.path or sc.name}: setting the problem up took {elapsed:.2f} s, all of the "
+                            f"time limit of {time_limit:g} s; give a longer time limit")
+    return solve(problem, planner, params, time_limit - elapsed), problem

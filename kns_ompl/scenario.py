@@ -20,12 +20,18 @@ from .errors import ScenarioError
 from .geometry import signed_distance_to_boxes, signed_distance_to_discs
 
 __all__ = ["Scenario", "load_scenario", "scenario_from_dict", "scenario_to_toml", "builtin_scenarios",
-           "DEFAULTS"]
+           "DEFAULTS", "MAX_COORDINATE", "MAX_CHECKS_ACROSS"]
 
 DEFAULT_ROBOT_RADIUS = 0.5      # [m]
 DEFAULT_DISC_RADIUS = 1.0       # [m] the paper's obstacles are points; this is their physical size
 DEFAULT_BOUNDS_MARGIN = 15.0    # [m] bounds = bbox(start, goal, obstacles) grown by this
 DEFAULT_GOAL_TOLERANCE = 1e-3   # [m] radius of OMPL's goal region around the goal state
+#: [m] every coordinate (start, goal, bounds, obstacle centres and corners) and size lies within
+#: +-MAX_COORDINATE: larger worlds overflow the grid and collision arithmetic long before they are useful.
+MAX_COORDINATE = 1e6
+#: [-] most collision checks along the bounds' diagonal (its length over the collision resolution):
+#: above it, one motion check of a sampling planner can outlast any time limit.
+MAX_CHECKS_ACROSS = 1e5
 DEFAULTS = {
     "robot_radius": DEFAULT_ROBOT_RADIUS,
     "disc radius": DEFAULT_DISC_RADIUS,
@@ -37,6 +43,7 @@ _TOP_FIELDS = frozenset({
     "name", "description", "source", "notes", "robot_radius", "start", "goal",
     "goal_tolerance", "bounds", "obstacles", "collision", "planners",
 })
+_LIMITS = {"minimum": -MAX_COORDINATE, "maximum": MAX_COORDINATE}
 _OBSTACLE_FIELDS = {"disc": frozenset({"type", "center", "radius"}), "box": frozenset({"type", "min", "max"})}
 
 
@@ -135,9 +142,9 @@ def scenario_from_dict(data: dict, source: str = "<scenario>", default_name: str
         raise ScenarioError(f"{source}: top level must be a table")
     r.reject_unknown(data, _TOP_FIELDS)
     name = r.string(data, "name", default=default_name)
-    robot_radius = r.number(data, "robot_radius", default=DEFAULT_ROBOT_RADIUS, minimum=0.0)
-    start = np.array(r.vector(data, "start", 2))
-    goal = np.array(r.vector(data, "goal", 2))
+    robot_radius = r.number(data, "robot_radius", default=DEFAULT_ROBOT_RADIUS, minimum=0.0, maximum=MAX_COORDINATE)
+    start = np.array(r.vector(data, "start", 2, **_LIMITS))
+    goal = np.array(r.vector(data, "goal", 2, **_LIMITS))
     goal_tolerance = r.number(data, "goal_tolerance", default=DEFAULT_GOAL_TOLERANCE, minimum=0.0,
                               exclusive_minimum=True)
     discs, boxes = _read_obstacles(r, data)
@@ -147,7 +154,7 @@ def scenario_from_dict(data: dict, source: str = "<scenario>", default_name: str
         if len(raw) != 2:
             raise r.fail("bounds", "expected [[xmin, ymin], [xmax, ymax]]")
         corners = dict(enumerate(raw))
-        bounds = np.array([r.vector(corners, i, 2, "bounds") for i in (0, 1)])
+        bounds = np.array([r.vector(corners, i, 2, "bounds", **_LIMITS) for i in (0, 1)])
         if np.any(bounds[1] <= bounds[0]):
             raise r.fail("bounds", f"max {bounds[1].tolist()} must exceed min {bounds[0].tolist()} on both axes")
     else:
@@ -157,7 +164,9 @@ def scenario_from_dict(data: dict, source: str = "<scenario>", default_name: str
     r.reject_unknown(collision, {"resolution"}, "collision")
     resolution = None
     if "resolution" in collision:
-        resolution = r.number(collision, "resolution", "collision", minimum=0.0, exclusive_minimum=True)
+        resolution = r.number(collision, "resolution", "collision", minimum=0.0, exclusive_minimum=True,
+                              maximum=MAX_COORDINATE)
+    _check_checks_across(r, bounds, resolution, robot_radius, discs, boxes)
 
     planners = r.table(data, "planners", default={})
     planner_params = {}
@@ -246,17 +255,31 @@ def _read_obstacles(r: Reader, data: dict) -> tuple[np.ndarray, np.ndarray]:
         kind = r.string(item, "type", where, choices=tuple(_OBSTACLE_FIELDS))
         r.reject_unknown(item, _OBSTACLE_FIELDS[kind], where)
         if kind == "disc":
-            cx, cy = r.vector(item, "center", 2, where)
+            cx, cy = r.vector(item, "center", 2, where, **_LIMITS)
             radius = r.number(item, "radius", where, default=DEFAULT_DISC_RADIUS, minimum=0.0,
-                              exclusive_minimum=True)
+                              exclusive_minimum=True, maximum=MAX_COORDINATE)
             discs.append((cx, cy, radius))
         else:
-            lo = r.vector(item, "min", 2, where)
-            hi = r.vector(item, "max", 2, where)
+            lo = r.vector(item, "min", 2, where, **_LIMITS)
+            hi = r.vector(item, "max", 2, where, **_LIMITS)
             if hi[0] <= lo[0] or hi[1] <= lo[1]:
                 raise r.fail(f"{where}.max", f"{list(hi)} must exceed min {list(lo)} on both axes")
             boxes.append((*lo, *hi))
     return np.array(discs, dtype=float).reshape(-1, 3), np.array(boxes, dtype=float).reshape(-1, 4)
+
+
+def _check_checks_across(r: Reader, bounds, resolution, robot_radius, discs, boxes) -> None:
+    """Refuse bounds so wide for the collision resolution that checking one motion takes too long."""
+    from .collision import default_resolution
+
+    step = resolution if resolution is not None else default_resolution(robot_radius, discs, boxes)
+    diagonal = float(np.hypot(*(bounds[1] - bounds[0])))
+    if diagonal / step > MAX_CHECKS_ACROSS:
+        given = "" if resolution is not None else " (derived from the smallest robot or obstacle size)"
+        raise r.fail("collision.resolution",
+                     f"checking motions every {step:g} m{given} across bounds {diagonal:.6g} m wide takes "
+                     f"{diagonal / step:.3g} checks (limit {MAX_CHECKS_ACROSS:g}); set [collision] resolution "
+                     f">= {diagonal / MAX_CHECKS_ACROSS:.3g} or give smaller bounds")
 
 
 def _default_bounds(start, goal, discs, boxes) -> np.ndarray:

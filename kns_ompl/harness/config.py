@@ -168,6 +168,7 @@ def config_from_dict(data: dict, source: str = "<config>", base_dir=".", default
     seed = r.integer(data, "seed", default=DEFAULT_SEED, minimum=0)
     scenarios = _read_scenarios(r, data, Path(base_dir), seed)
     planners = _read_planners(r, data, scenarios[0][1])
+    _preflight(r, scenarios, planners)
     posts = _read_postprocessors(r, data)
     return BenchmarkConfig(source=source, name=name, description=description, scenarios=scenarios,
                            planners=planners, postprocessors=posts,
@@ -297,6 +298,27 @@ def _read_planners(r: Reader, data: dict, probe: Scenario) -> tuple:
         seen[label] = i
         out.append(PlannerSpec(key, dict(params), label))
     return tuple(out)
+
+
+def _preflight(r: Reader, scenarios: tuple, planners: tuple) -> None:
+    """Every scenario's own planner tables, and every planner that can refuse a world (grid APF's cell
+    budget) on every scenario, checked now rather than as crashed runs."""
+    from ..ompl_adapter import make_problem
+    from ..planners import PLANNERS, make_planner
+    from ..planning import check_scenario_planners, preflight
+
+    si = None
+    for label, scenario in scenarios:
+        specs = [p for p in planners if hasattr(PLANNERS[p.name], "check_grid")]
+        if not scenario.planner_params and not specs:
+            continue
+        si = si or make_problem(scenarios[0][1]).si
+        try:
+            check_scenario_planners(scenario, si)
+            for spec in specs:
+                preflight(scenario, make_planner(spec.name, si, **{**scenario.params_for(spec.name), **spec.params}))
+        except KnsError as exc:
+            raise r.fail(f"experiment {label}", str(exc)) from None
 
 
 def _read_postprocessors(r: Reader, data: dict) -> tuple:

@@ -8,6 +8,7 @@ parameters through its OMPL-style setters (``range`` -> ``setRange``);
 
 from __future__ import annotations
 
+import math
 from typing import Callable
 
 from ompl import base as ob
@@ -67,6 +68,8 @@ def make_planner(name: str, si: ob.SpaceInformation, **params) -> ob.Planner:
     key, cls = _lookup(name)
     planner = cls(si)
     for param, value in params.items():
+        if isinstance(value, float) and not math.isfinite(value):
+            raise ConfigError(f"planner {key}: parameter {param} must be finite, got {value!r}")
         setter = getattr(planner, _setter_name(param), None)
         if setter is None or _setter_name(param) in _NOT_PARAMS:
             raise ConfigError(f"planner {key}: unknown parameter {param!r}; "

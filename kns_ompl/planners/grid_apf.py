@@ -17,10 +17,13 @@ the goal, as does a planner termination condition that fires mid-way.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from ompl import base as ob
 
 from ..collision import World
+from ..errors import PlanningError
 from ..ompl_adapter import array_to_state
 from . import _potentials as pot
 from ._base import PotentialFieldPlanner
@@ -33,6 +36,7 @@ KP = 5.0             # [-] attractive gain of the cone 0.5*kp*|q - goal|
 ETA = 100.0          # [m^2] repulsive gain
 INFLUENCE = 5.0      # [m] repulsion range rho
 MIN_DISTANCE = 0.1   # [m] obstacle distances are clamped below at this
+MAX_CELLS = 4_000_000  # [-] largest potential grid (2000 x 2000): about 50 bytes and 0.3 us per cell to set up
 
 
 class GridAPF(PotentialFieldPlanner):
@@ -78,10 +82,36 @@ class GridAPF(PotentialFieldPlanner):
             self._cache_key = key
         return self._cache
 
+    def check_grid(self, start, goal, discs=(), boxes=()) -> tuple[int, int]:
+        """Shape (nx, ny) of the potential grid for this problem; :class:`PlanningError` above :data:`MAX_CELLS`.
+
+        The error says how many cells the grid would need and the coarsest
+        ``resolution`` [m] that fits (the grid's memory and set-up time grow with
+        the cell count and the planner cannot stop while it builds the grid).
+        """
+        res, margin = self._values["resolution"], self._values["margin"]
+        pts = np.vstack([np.reshape(start, (1, 2)), np.reshape(goal, (1, 2)),
+                         np.asarray(discs, float).reshape(-1, 3)[:, :2],
+                         np.asarray(boxes, float).reshape(-1, 2)])
+        with np.errstate(over="ignore", invalid="ignore"):
+            widths = (np.ptp(pts, axis=0) + 2 * margin) / res
+        cells = float(np.prod(np.round(widths)))
+        if not cells <= MAX_CELLS:
+            need = res * math.sqrt(cells / MAX_CELLS) if math.isfinite(cells) else math.inf
+            if math.isfinite(need):  # rounded up to 3 digits, so that the advice fits
+                scale = 10.0 ** (math.floor(math.log10(need)) - 2)
+                need = math.ceil(need / scale) * scale
+            raise PlanningError(
+                f"grid-apf: the potential grid at resolution {res:g} m would be {widths[0]:.4g} x {widths[1]:.4g} "
+                f"= {cells:.3g} cells, more than the limit of {MAX_CELLS:,}; set resolution >= {need:.3g} "
+                "(--param resolution=R, or resolution in [planners.grid-apf] of the scenario)")
+        return pot.grid_frame(start, goal, discs, boxes, res, margin)[1]
+
     def _compute_potential(self, start, goal):
         v = self._values
         world = self.world()
         discs, boxes = (world.discs, world.boxes) if world is not None else ((), ())
+        self.check_grid(start, goal, discs, boxes)
         origin, shape = pot.grid_frame(start, goal, discs, boxes, v["resolution"], v["margin"])
         xs, ys = pot.grid_axes(origin, shape, v["resolution"])
         if world is not None:
