@@ -146,6 +146,18 @@ def parse_value(text: str):
     return text
 
 
+def ceil_significant(value: float, digits: int = 3) -> float:
+    """``value`` rounded up to ``digits`` significant digits (a limit to suggest that does fit).
+
+    >>> ceil_significant(1.41464)
+    1.42
+    """
+    if not (math.isfinite(value) and value > 0):
+        return value
+    scale = 10.0 ** (math.floor(math.log10(value)) - digits + 1)
+    return float(f"{math.ceil(value / scale - 1e-9) * scale:.{digits}g}")
+
+
 def _type_name(value) -> str:
     if isinstance(value, bool):
         return "a boolean"

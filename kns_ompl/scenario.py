@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from ._validate import Reader, load_toml_or_yaml
+from ._validate import Reader, ceil_significant, load_toml_or_yaml
 from .errors import ScenarioError
 from .geometry import signed_distance_to_boxes, signed_distance_to_discs
 
@@ -279,7 +279,7 @@ def _check_checks_across(r: Reader, bounds, resolution, robot_radius, discs, box
         raise r.fail("collision.resolution",
                      f"checking motions every {step:g} m{given} across bounds {diagonal:.6g} m wide takes "
                      f"{diagonal / step:.3g} checks (limit {MAX_CHECKS_ACROSS:g}); set [collision] resolution "
-                     f">= {diagonal / MAX_CHECKS_ACROSS:.3g} or give smaller bounds")
+                     f">= {ceil_significant(diagonal / MAX_CHECKS_ACROSS):g} or give smaller bounds")
 
 
 def _default_bounds(start, goal, discs, boxes) -> np.ndarray:

@@ -23,6 +23,7 @@ import numpy as np
 from ompl import base as ob
 
 from ..collision import World
+from .._validate import ceil_significant
 from ..errors import PlanningError
 from ..ompl_adapter import array_to_state
 from . import _potentials as pot
@@ -97,10 +98,7 @@ class GridAPF(PotentialFieldPlanner):
             widths = (np.ptp(pts, axis=0) + 2 * margin) / res
         cells = float(np.prod(np.round(widths)))
         if not cells <= MAX_CELLS:
-            need = res * math.sqrt(cells / MAX_CELLS) if math.isfinite(cells) else math.inf
-            if math.isfinite(need):  # rounded up to 3 digits, so that the advice fits
-                scale = 10.0 ** (math.floor(math.log10(need)) - 2)
-                need = math.ceil(need / scale) * scale
+            need = ceil_significant(res * math.sqrt(cells / MAX_CELLS))
             raise PlanningError(
                 f"grid-apf: the potential grid at resolution {res:g} m would be {widths[0]:.4g} x {widths[1]:.4g} "
                 f"= {cells:.3g} cells, more than the limit of {MAX_CELLS:,}; set resolution >= {need:.3g} "
