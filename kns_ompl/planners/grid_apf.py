@@ -37,7 +37,8 @@ KP = 5.0             # [-] attractive gain of the cone 0.5*kp*|q - goal|
 ETA = 100.0          # [m^2] repulsive gain
 INFLUENCE = 5.0      # [m] repulsion range rho
 MIN_DISTANCE = 0.1   # [m] obstacle distances are clamped below at this
-MAX_CELLS = 4_000_000  # [-] largest potential grid (2000 x 2000): about 50 bytes and 0.3 us per cell to set up
+MAX_CELLS = 4_000_000  # [-] largest potential grid (2000 x 2000): about 50 bytes and 0.25 us per cell to set up
+BLOCK_CELLS = 262_144  # [-] cells computed between two looks at the planner termination condition
 
 
 class GridAPF(PotentialFieldPlanner):
@@ -73,22 +74,28 @@ class GridAPF(PotentialFieldPlanner):
         self._cache_key = None
         self._cache = None
 
-    def potential(self, goal, start=None):
-        """``(origin (2,), resolution, map (nx, ny), best neighbours)`` for ``goal``; cached until :meth:`clear`."""
+    def potential(self, goal, start=None, stop=None):
+        """``(origin (2,), resolution, map (nx, ny), best neighbours)`` for ``goal``; cached until :meth:`clear`.
+
+        ``stop()`` is asked between blocks of :data:`BLOCK_CELLS` cells; when it
+        returns true the computation is abandoned and the result is ``None``.
+        """
         goal = np.asarray(goal, float)
         start = goal if start is None else np.asarray(start, float)
         key = (tuple(goal), tuple(start), tuple(sorted(self._values.items())))
         if key != self._cache_key:
-            self._cache = self._compute_potential(start, goal)
-            self._cache_key = key
+            computed = self._compute_potential(start, goal, stop)
+            if computed is None:
+                return None
+            self._cache, self._cache_key = computed, key
         return self._cache
 
     def check_grid(self, start, goal, discs=(), boxes=()) -> tuple[int, int]:
         """Shape (nx, ny) of the potential grid for this problem; :class:`PlanningError` above :data:`MAX_CELLS`.
 
-        The error says how many cells the grid would need and the coarsest
+        The error says how many cells the grid would need and the finest
         ``resolution`` [m] that fits (the grid's memory and set-up time grow with
-        the cell count and the planner cannot stop while it builds the grid).
+        the cell count).
         """
         res, margin = self._values["resolution"], self._values["margin"]
         pts = np.vstack([np.reshape(start, (1, 2)), np.reshape(goal, (1, 2)),
@@ -105,23 +112,34 @@ class GridAPF(PotentialFieldPlanner):
                 "(--param resolution=R, or resolution in [planners.grid-apf] of the scenario)")
         return pot.grid_frame(start, goal, discs, boxes, res, margin)[1]
 
-    def _compute_potential(self, start, goal):
+    def _compute_potential(self, start, goal, stop=None):
         v = self._values
         world = self.world()
         discs, boxes = (world.discs, world.boxes) if world is not None else ((), ())
         self.check_grid(start, goal, discs, boxes)
         origin, shape = pot.grid_frame(start, goal, discs, boxes, v["resolution"], v["margin"])
         xs, ys = pot.grid_axes(origin, shape, v["resolution"])
-        if world is not None:
-            distance = pot.obstacle_distance(xs, ys, discs, boxes)
-        else:
-            distance = self._clearance_field(pot.grid_points(xs, ys))
-        pmap = pot.potential_map(xs, ys, goal, distance, v["kp"], v["eta"], v["influence"], v["min_distance"],
-                                 _space_bounds(self._si))
+        bounds = _space_bounds(self._si)
+        rows = max(1, BLOCK_CELLS // max(1, len(ys)))
+        blocks = []
+        for i in range(0, len(xs), rows):  # row blocks: the same values, with a chance to stop in between
+            if stop is not None and stop():
+                return None
+            xb = xs[i: i + rows]
+            if world is not None:
+                distance = pot.obstacle_distance(xb, ys, discs, boxes)
+            else:
+                distance = self._clearance_field(pot.grid_points(xb, ys))
+            blocks.append(pot.potential_map(xb, ys, goal, distance, v["kp"], v["eta"], v["influence"],
+                                            v["min_distance"], bounds))
+        pmap = np.concatenate(blocks) if blocks else np.zeros(shape)
         return origin, v["resolution"], pmap, pot.best_neighbours(pmap)
 
     def _plan(self, start, goal, ptc):
-        origin, res, pmap, best = self.potential(goal, start)
+        computed = self.potential(goal, start, stop=lambda: bool(ptc()))
+        if computed is None:  # the time ran out while the grid was built
+            return np.array([start]), "stopped"
+        origin, res, pmap, best = computed
         cell0 = np.rint((start - origin) / res).astype(int)
         cell0 = np.clip(cell0, 0, np.array(pmap.shape) - 1)
 

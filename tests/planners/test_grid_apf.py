@@ -136,3 +136,20 @@ def test_planners_in_ompl_benchmark(tmp_path):
     assert len(rows) == 4
     assert {r[0] for r in rows} == {"geometric_GridAPF", "geometric_APF"}
     assert all(r[2] == 1 for r in rows)
+
+
+def test_the_grid_is_built_in_blocks_that_give_the_same_map_and_can_be_stopped(monkeypatch):
+    from kns_ompl.planners import grid_apf
+
+    problem = make_problem(load_scenario("SE09"))
+    s = problem.scenario
+    whole = GridAPF(problem.si).potential(s.goal, s.start)
+    monkeypatch.setattr(grid_apf, "BLOCK_CELLS", 1000)  # SE09's 220 x 192 grid in 44 blocks
+    asked = []
+    blocks = GridAPF(problem.si).potential(s.goal, s.start, stop=lambda: asked.append(1) and False)
+    assert len(asked) == 44
+    np.testing.assert_array_equal(blocks[2], whole[2])
+    np.testing.assert_array_equal(blocks[3], whole[3])
+    planner = GridAPF(problem.si)
+    assert planner.potential(s.goal, s.start, stop=lambda: len(asked) > 50 or asked.append(1)) is None
+    assert planner.potential(s.goal, s.start) is not None  # an abandoned grid is not cached
