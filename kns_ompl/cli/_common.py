@@ -110,7 +110,8 @@ def add_planning_arguments(p, plot_help: str = "draw obstacles, start, goal and 
                    help=f"planner (default grid-apf): {', '.join(planner_names())}")
     p.add_argument("--param", action="append", metavar="NAME=VALUE",
                    help="planner parameter, repeatable (e.g. --param range=2.0)")
-    p.add_argument("--time", type=float, default=5.0, metavar="SECONDS", help="time limit [s] for loading, set-up and planning together (default 5)")
+    p.add_argument("--time", type=float, default=5.0, metavar="SECONDS",
+                   help="time limit [s] for loading, set-up and planning together (default 5)")
     p.add_argument("--seed", type=seed_argument, default=None,
                    help="seed for OMPL's random sampling (planners and randomised OMPL simplifiers)")
     p.add_argument("--plot", metavar="FILE.png", help=plot_help)

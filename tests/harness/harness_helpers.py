@@ -5,6 +5,8 @@ from __future__ import annotations
 import contextlib
 import io
 import sqlite3
+import subprocess
+import sys
 from pathlib import Path
 
 from kns_ompl.cli import main as cli_main
@@ -36,6 +38,15 @@ def bench(*args) -> tuple[int, str, str]:
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         code = cli_main([str(a) for a in args])
     return code, out.getvalue(), err.getvalue()
+
+
+KNS_OMPL = Path(sys.executable).with_name("kns-ompl")
+
+
+def start_bench(config, out: Path, *extra, **popen) -> subprocess.Popen:
+    """``kns-ompl bench CONFIG --out OUT EXTRA...`` as a separate process (text pipes for stdout and stderr)."""
+    return subprocess.Popen([str(KNS_OMPL), "bench", str(config), "--out", str(out), *extra], cwd=out.parent,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **popen)
 
 
 def columns(db, table: str) -> dict[str, str]:

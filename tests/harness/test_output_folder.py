@@ -10,11 +10,9 @@ import time
 from pathlib import Path
 
 import pytest
-from harness_helpers import bench, run_rows, table, write
+from harness_helpers import bench, run_rows, start_bench, table, write
 
 from kns_ompl.harness.lock import LOCK_FILE, FolderInUse, output_lock
-
-KNS_OMPL = Path(sys.executable).with_name("kns-ompl")
 
 TINY = """\
 runs = {runs}
@@ -24,11 +22,6 @@ scenarios = ["SE01"]
 planners = ["grid-apf", "rrtconnect"]
 postprocessors = ["kns"]
 """
-
-
-def _start(config, out, *extra):
-    return subprocess.Popen([str(KNS_OMPL), "bench", str(config), "--out", str(out), *extra], cwd=out.parent,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
 def _wait_for_lock(out: Path, proc, timeout: float = 60.0) -> str:
@@ -58,10 +51,10 @@ def test_a_second_bench_on_the_same_out_is_refused_with_one_line(tmp_path, secon
     runs = 40
     config = write(tmp_path / "tiny.toml", TINY.format(runs=runs))
     out = tmp_path / "out"
-    first = _start(config, out)
+    first = start_bench(config, out)
     holder = _wait_for_lock(out, first)
     assert holder.startswith(f"pid {first.pid} on ")
-    other = _start(config, out, *second)
+    other = start_bench(config, out, *second)
     _, err = other.communicate(timeout=120)
     first_out, first_err = first.communicate(timeout=120)
     assert first.returncode == 0, first_err

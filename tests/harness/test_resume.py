@@ -5,15 +5,11 @@ from __future__ import annotations
 import os
 import signal
 import sqlite3
-import subprocess
-import sys
 import time
 from pathlib import Path
 
 import pytest
-from harness_helpers import bench, run_rows, table, write
-
-KNS_OMPL = Path(sys.executable).with_name("kns-ompl")
+from harness_helpers import bench, run_rows, start_bench, table, write
 
 LONG = """\
 runs = {runs}
@@ -26,8 +22,7 @@ postprocessors = ["kns"]
 
 
 def _start(config, out, *extra):
-    return subprocess.Popen([str(KNS_OMPL), "bench", str(config), "--out", str(out), *extra], cwd=out.parent,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    return start_bench(config, out, *extra, start_new_session=True)
 
 
 def _wait_for_runs(db: Path, at_least: int, proc, timeout: float = 60.0) -> int:
