@@ -159,12 +159,13 @@ def ceil_significant(value: float, digits: int = 3) -> float:
 
 
 def _type_name(value) -> str:
+    """What ``value`` is, with the value itself when it is short: ``"a string 'big'"``."""
     if isinstance(value, bool):
-        return "a boolean"
+        return f"a boolean ({str(value).lower()})"
     if isinstance(value, (int, float)):
-        return "a number"
+        return f"a number ({value!r})"
     if isinstance(value, str):
-        return "a string"
+        return f"a string ({value[:40]!r}{'...' if len(value) > 40 else ''})"
     if isinstance(value, (list, tuple)):
         return "a list"
     if isinstance(value, Mapping):

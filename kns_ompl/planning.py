@@ -7,12 +7,13 @@ the same :func:`solve` for each of its runs.
 from __future__ import annotations
 
 import dataclasses
+import math
 import time
 
 import numpy as np
 from ompl import base as ob
 
-from .errors import KnsError, PlanningError, ScenarioError
+from .errors import ConfigError, KnsError, PlanningError, ScenarioError
 from .ompl_adapter import OmplProblem, make_problem, path_to_array, seed_ompl
 from .planners import make_planner
 from .scenario import Scenario, load_scenario
@@ -88,6 +89,8 @@ def solve(problem: OmplProblem, planner: str, params: dict | None = None, time_l
     The problem's previous solutions are cleared first. A problem the planner
     cannot take (:func:`preflight`) raises :class:`PlanningError` before planning.
     """
+    if not (isinstance(time_limit, (int, float)) and 0 < time_limit < math.inf):
+        raise ConfigError(f"time limit must be a finite number of seconds > 0, got {time_limit!r}")
     merged = {**problem.scenario.params_for(planner), **(params or {})}
     instance = make_planner(planner, problem.si, **merged)
     preflight(problem.scenario, instance)

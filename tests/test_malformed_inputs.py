@@ -61,6 +61,9 @@ SCENARIOS = {
                               "parameter range must be finite, got inf"),
     "wrong type planner parameter": (scenario(extra='[planners.rrtconnect]\nrange = "far"\n'), (),
                                      "planners.rrtconnect", "parameter range cannot take 'far'"),
+    "string radius": (scenario(extra='robot_radius = "big"\n'), (), "robot_radius",
+                      "expected a number, got a string ('big')"),
+    "boolean coordinate": (scenario(goal="[true, 0.0]"), (), "goal[0]", "expected a number, got a boolean (true)"),
     "planner table not a table": (scenario(extra="[planners]\nrrt = 3\n"), (), "planners.rrt", "expected a table"),
 }
 
@@ -202,6 +205,8 @@ LIBRARY = {
     "plan seed float": (lambda: _plan(seed=1.5), ConfigError, ("seed", "1.5")),
     "plan set-up longer than the limit": (lambda: _plan(time_limit=1e-9), PlanningError,
                                           ("SE01.toml", "setting the problem up took", "time limit")),
+    "plan time_limit nan": (lambda: _plan(time_limit=math.nan), ConfigError, ("time limit", "nan")),
+    "plan time_limit inf": (lambda: _plan(time_limit=math.inf), ConfigError, ("time limit", "inf")),
     "make_planner range nan": (lambda: _make_planner(range=math.nan), ConfigError,
                                ("planner rrtconnect", "parameter range", "nan")),
     "scenario at 1e308": (lambda: _scenario(scenario(goal="[1e308, 0.0]")), ScenarioError,
