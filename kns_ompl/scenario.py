@@ -43,6 +43,7 @@ _TOP_FIELDS = frozenset({
     "name", "description", "source", "notes", "robot_radius", "start", "goal",
     "goal_tolerance", "bounds", "obstacles", "collision", "planners",
 })
+_COLLISION_FIELDS = frozenset({"resolution"})
 _LIMITS = {"minimum": -MAX_COORDINATE, "maximum": MAX_COORDINATE}
 _OBSTACLE_FIELDS = {"disc": frozenset({"type", "center", "radius"}), "box": frozenset({"type", "min", "max"})}
 
@@ -161,7 +162,7 @@ def scenario_from_dict(data: dict, source: str = "<scenario>", default_name: str
         bounds = _default_bounds(start, goal, discs, boxes)
 
     collision = r.table(data, "collision", default={})
-    r.reject_unknown(collision, {"resolution"}, "collision")
+    r.reject_unknown(collision, _COLLISION_FIELDS, "collision")
     resolution = None
     if "resolution" in collision:
         resolution = r.number(collision, "resolution", "collision", minimum=0.0, exclusive_minimum=True,

@@ -167,8 +167,11 @@ def config_from_dict(data: dict, source: str = "<config>", base_dir=".", default
                             exclusive_minimum=True)
     seed = r.integer(data, "seed", default=DEFAULT_SEED, minimum=0)
     scenarios = _read_scenarios(r, data, Path(base_dir), seed)
-    planners = _read_planners(r, data, scenarios[0][1])
-    _preflight(r, scenarios, planners)
+    from ..ompl_adapter import make_problem
+
+    si = make_problem(scenarios[0][1]).si  # any SpaceInformation will do to build planners and check parameters
+    planners = _read_planners(r, data, si)
+    _preflight(r, scenarios, planners, si)
     posts = _read_postprocessors(r, data)
     return BenchmarkConfig(source=source, name=name, description=description, scenarios=scenarios,
                            planners=planners, postprocessors=posts,
@@ -271,11 +274,9 @@ def _scenario_ref(ref: str, base_dir: Path):
     return ref
 
 
-def _read_planners(r: Reader, data: dict, probe: Scenario) -> tuple:
-    from ..ompl_adapter import make_problem
+def _read_planners(r: Reader, data: dict, si) -> tuple:
     from ..planners import PLANNERS, make_planner
 
-    si = make_problem(probe).si
     out, seen = [], {}
     for i, item in enumerate(_entries(r, data, "planners")):
         where = f"planners[{i}]"
@@ -300,19 +301,14 @@ def _read_planners(r: Reader, data: dict, probe: Scenario) -> tuple:
     return tuple(out)
 
 
-def _preflight(r: Reader, scenarios: tuple, planners: tuple) -> None:
+def _preflight(r: Reader, scenarios: tuple, planners: tuple, si) -> None:
     """Every scenario's own planner tables, and every planner that can refuse a world (grid APF's cell
     budget) on every scenario, checked now rather than as crashed runs."""
-    from ..ompl_adapter import make_problem
     from ..planners import PLANNERS, make_planner
     from ..planning import check_scenario_planners, preflight
 
-    si = None
+    specs = [p for p in planners if hasattr(PLANNERS[p.name], "check_grid")]
     for label, scenario in scenarios:
-        specs = [p for p in planners if hasattr(PLANNERS[p.name], "check_grid")]
-        if not scenario.planner_params and not specs:
-            continue
-        si = si or make_problem(scenarios[0][1]).si
         try:
             check_scenario_planners(scenario, si)
             for spec in specs:
