@@ -30,7 +30,8 @@ DEFAULT_GOAL_TOLERANCE = 1e-3   # [m] radius of OMPL's goal region around the go
 #: +-MAX_COORDINATE: larger worlds overflow the grid and collision arithmetic long before they are useful.
 MAX_COORDINATE = 1e6
 #: [-] most collision checks along the bounds' diagonal (its length over the collision resolution):
-#: above it, one motion check of a sampling planner can outlast any time limit.
+#: the path measures (validity, clearance) and OMPL's discrete motion checks sample at that resolution,
+#: so above it one measure or motion check can outlast any time limit.
 MAX_CHECKS_ACROSS = 1e5
 DEFAULTS = {
     "robot_radius": DEFAULT_ROBOT_RADIUS,
@@ -270,7 +271,7 @@ def _read_obstacles(r: Reader, data: dict) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _check_checks_across(r: Reader, bounds, resolution, robot_radius, discs, boxes) -> None:
-    """Refuse bounds so wide for the collision resolution that checking one motion takes too long."""
+    """Refuse bounds so wide for the collision resolution that sampling one motion takes too long."""
     from .collision import default_resolution
 
     step = resolution if resolution is not None else default_resolution(robot_radius, discs, boxes)
