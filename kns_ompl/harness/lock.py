@@ -34,7 +34,7 @@ class FolderInUse(ConfigError):
 
 @contextlib.contextmanager
 def output_lock(out_dir):
-    """Hold the exclusive lock of ``out_dir`` (created if missing) for the ``with`` block.
+    """Hold the exclusive lock of the folder ``out_dir`` (which must exist) for the ``with`` block.
 
     Re-entrant within one process (the command line and :func:`run_benchmark`
     both take it). The lock file is removed on release.
