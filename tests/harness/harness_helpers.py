@@ -23,6 +23,16 @@ planners = ["grid-apf", "rrtconnect", { name = "kpiece1", label = "KPIECE1_r8", 
 postprocessors = ["kns:threshold=30", "ompl-shortcut"]
 """
 
+# SE01 x (grid-apf, rrtconnect) x (none, kns), {runs} runs per planner.
+LONG = """\
+runs = {runs}
+time_limit = 0.2
+seed = 5
+scenarios = ["SE01"]
+planners = ["grid-apf", "rrtconnect"]
+postprocessors = ["kns"]
+"""
+
 TIMING_COLUMNS = ("time", "memory")
 
 

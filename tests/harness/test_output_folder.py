@@ -10,18 +10,9 @@ import time
 from pathlib import Path
 
 import pytest
-from harness_helpers import bench, run_rows, start_bench, table, write
+from harness_helpers import LONG, bench, run_rows, start_bench, table, write
 
 from kns_ompl.harness.lock import LOCK_FILE, FolderInUse, output_lock
-
-TINY = """\
-runs = {runs}
-time_limit = 0.2
-seed = 3
-scenarios = ["SE01"]
-planners = ["grid-apf", "rrtconnect"]
-postprocessors = ["kns"]
-"""
 
 
 def _wait_for_lock(out: Path, proc, timeout: float = 60.0) -> str:
@@ -49,7 +40,7 @@ def _no_surplus(db: Path) -> dict:
 @pytest.mark.parametrize("second", [(), ("--resume",)], ids=["plain", "resume"])
 def test_a_second_bench_on_the_same_out_is_refused_with_one_line(tmp_path, second):
     runs = 40
-    config = write(tmp_path / "tiny.toml", TINY.format(runs=runs))
+    config = write(tmp_path / "tiny.toml", LONG.format(runs=runs))
     out = tmp_path / "out"
     first = start_bench(config, out)
     holder = _wait_for_lock(out, first)
@@ -69,7 +60,7 @@ def test_a_second_bench_on_the_same_out_is_refused_with_one_line(tmp_path, secon
 
 
 def test_a_lock_file_left_by_a_killed_process_does_not_block(tmp_path):
-    config = write(tmp_path / "tiny.toml", TINY.format(runs=1))
+    config = write(tmp_path / "tiny.toml", LONG.format(runs=1))
     out = tmp_path / "out"
     write(out / LOCK_FILE, "pid 999999 on elsewhere since 2026-01-01T00:00:00: kns-ompl bench\n")
     code, stdout, err = bench("bench", config, "--out", out)
@@ -113,7 +104,7 @@ BAD_DATABASES = {
 @pytest.mark.parametrize("case", sorted(BAD_DATABASES))
 def test_an_existing_benchmark_db_that_is_not_ours_is_refused_and_left_untouched(tmp_path, case):
     make, message = BAD_DATABASES[case]
-    config = write(tmp_path / "tiny.toml", TINY.format(runs=1))
+    config = write(tmp_path / "tiny.toml", LONG.format(runs=1))
     out = tmp_path / "out"
     out.mkdir()
     db = out / "benchmark.db"
@@ -128,7 +119,7 @@ def test_an_existing_benchmark_db_that_is_not_ours_is_refused_and_left_untouched
 
 
 def test_resume_removes_duplicate_and_surplus_runs(tmp_path):
-    config = write(tmp_path / "tiny.toml", TINY.format(runs=2))
+    config = write(tmp_path / "tiny.toml", LONG.format(runs=2))
     out = tmp_path / "out"
     assert bench("bench", config, "--out", out)[0] == 0
     db = out / "benchmark.db"

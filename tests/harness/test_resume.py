@@ -9,16 +9,7 @@ import time
 from pathlib import Path
 
 import pytest
-from harness_helpers import bench, run_rows, start_bench, table, write
-
-LONG = """\
-runs = {runs}
-time_limit = 0.2
-seed = 5
-scenarios = ["SE01"]
-planners = ["grid-apf", "rrtconnect"]
-postprocessors = ["kns"]
-"""
+from harness_helpers import LONG, bench, run_rows, start_bench, table, write
 
 
 def _start(config, out, *extra):
