@@ -192,6 +192,13 @@ def run_benchmark(config: BenchmarkConfig, out_dir, jobs: int = 1, resume: bool 
 
     Interrupting (Ctrl-C) stops the workers and leaves every finished run committed;
     run again with ``resume=True`` to finish.
+
+    Raises
+    ------
+    FolderInUse
+        Another process is running a benchmark into ``out_dir`` (:mod:`.lock`).
+    ConfigError
+        ``out_dir/benchmark.db`` exists but is not a benchmark database (left untouched).
     """
     from ._ompl import messages_to
 
