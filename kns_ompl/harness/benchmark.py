@@ -21,7 +21,8 @@ from pathlib import Path
 
 from ..ompl_adapter import make_problem, ompl_version
 from .config import BenchmarkConfig
-from .db import BenchmarkDB, ExperimentRecord, PlannerRecord, parse_settings
+from .db import BenchmarkDB, ExperimentRecord, PlannerRecord, check_database, parse_settings
+from .lock import output_lock
 from .logfile import block_text, format_log, log_name, write_log
 from .progress import Progress
 from .runner import CONSOLE_FILE, LocalExecutor, Task, build_planner, derive_seed
@@ -43,6 +44,7 @@ class ExperimentPlan:
     planners: dict          # planner label -> PlannerRecord
     tasks: list             # every Task, in execution order
     done: set = dataclasses.field(default_factory=set)   # (planner label, run index) in the database
+    repaired: int = 0       # surplus runs (duplicates, beyond the config) that --resume deleted
 
     @property
     def pending(self) -> list:
@@ -57,7 +59,8 @@ class ExperimentPlan:
 class BenchmarkSummary:
     """What :func:`run_benchmark` did.
 
-    ``experiments``: ``[{"name", "id", "runs", "done", "resumed", "log"}]``; ``ran``: runs
+    ``experiments``: ``[{"name", "id", "runs", "done", "resumed", "repaired", "log"}]`` (``repaired``:
+    surplus runs ``--resume`` deleted: duplicates, or runs beyond the config); ``ran``: runs
     executed now; ``skipped``: runs found finished in the database (``--resume``);
     ``warnings``: ``{message: count}``; ``seconds``: wall-clock time.
     """
@@ -189,19 +192,28 @@ def run_benchmark(config: BenchmarkConfig, out_dir, jobs: int = 1, resume: bool 
 
     Interrupting (Ctrl-C) stops the workers and leaves every finished run committed;
     run again with ``resume=True`` to finish.
+
+    Raises
+    ------
+    FolderInUse
+        Another process is running a benchmark into ``out_dir`` (:mod:`.lock`).
+    ConfigError
+        ``out_dir/benchmark.db`` exists but is not a benchmark database (left untouched).
     """
     from ._ompl import messages_to
 
     t0 = time.perf_counter()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    executor = executor or LocalExecutor(jobs, console=out / CONSOLE_FILE)
-    with executor:
-        if hasattr(executor, "start"):
-            executor.start()  # workers get ready while the experiments are prepared
-        with messages_to(out / CONSOLE_FILE):
-            plans = plan_experiments(config)
-        summary = _run_plans(config, plans, out, resume, executor, progress)
+    with output_lock(out):  # one writer per folder: a second process fails here, before touching anything
+        check_database(out / DB_FILE)
+        executor = executor or LocalExecutor(jobs, console=out / CONSOLE_FILE)
+        with executor:
+            if hasattr(executor, "start"):
+                executor.start()  # workers get ready while the experiments are prepared
+            with messages_to(out / CONSOLE_FILE):
+                plans = plan_experiments(config)
+            summary = _run_plans(config, plans, out, resume, executor, progress)
     summary.seconds = time.perf_counter() - t0
     return summary
 
@@ -221,6 +233,10 @@ def _run_plans(config: BenchmarkConfig, plans: list, out: Path, resume: bool, ex
                 for rec in plan.planners.values():  # new runs join the planner rows of the earlier ones
                     rec.id = ids.get(rec.name)
                 names = {rec.name: label for label, rec in plan.planners.items()}
+                surplus = db.surplus_runs(found, {(plan.planners[t.planner.label].name, t.run) for t in plan.tasks})
+                if surplus:  # two writers or an older version left duplicates: keep each run's first row
+                    db.delete_runs(surplus)
+                    plan.repaired = len(surplus)
                 plan.done = {(names[n], i) for n, i in db.finished_runs(found) if n in names}
                 resumed.add(plan.name)
                 summary.skipped += len(plan.done)
@@ -248,7 +264,7 @@ def _run_plans(config: BenchmarkConfig, plans: list, out: Path, resume: bool, ex
         for plan in plans:
             summary.experiments.append({"name": plan.name, "id": plan.record.id, "runs": len(plan.tasks),
                                         "done": len(plan.done), "resumed": plan.name in resumed,
-                                        "log": logs.get(plan.name)})
+                                        "repaired": plan.repaired, "log": logs.get(plan.name)})
     return summary
 
 
