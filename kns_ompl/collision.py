@@ -115,6 +115,9 @@ class World:
         self._aabbs = self._obstacle_aabbs()
         self._inflated: dict[float, World] = {}
         self._grid = _AabbGrid(self._aabbs, self._objects) if self._objects else None
+        # per obstacle (``_objects`` order): grown box, is-a-disc, and its row as floats, for motion_valid
+        rows = [(True, tuple(d)) for d in self.discs.tolist()] + [(False, tuple(b)) for b in self.boxes.tolist()]
+        self._rows = [(*aabb, kind, row) for aabb, (kind, row) in zip(self._aabbs.tolist(), rows)]
 
     @classmethod
     def from_scenario(cls, scenario: Scenario, margin: float = 0.0) -> "World":
@@ -381,8 +384,25 @@ class World:
         return ok
 
     def motion_valid(self, q0, q1) -> bool:
-        """Exact check of the straight motion q0 -> q1 (2,) [m]: :meth:`motions_valid` of one motion."""
-        return bool(self.motions_valid(q0, q1)[0])
+        """Exact check of the straight motion q0 -> q1 (2,) [m]: the same verdict as :meth:`motions_valid`.
+
+        Evaluated in plain Python floats (OMPL calls it once per motion, where
+        numpy's per-call overhead would dominate), in the same operation order
+        as the numpy kernels, so it gives the same answer bit for bit.
+        """
+        ax, ay, bx, by = float(q0[0]), float(q0[1]), float(q1[0]), float(q1[1])
+        box = self._box
+        if box is not None and not (box[0] <= ax <= box[2] and box[1] <= ay <= box[3]
+                                    and box[0] <= bx <= box[2] and box[1] <= by <= box[3]):
+            return False
+        if self._grid is None:
+            return True
+        dx, dy, r = bx - ax, by - ay, self.robot_radius
+        for kind, row in self._motion_candidates(min(ax, bx), min(ay, by), max(ax, bx), max(ay, by)):
+            d = _segment_disc(ax, ay, dx, dy, *row) if kind else _segment_box(ax, ay, dx, dy, *row)
+            if d - r <= 0.0:
+                return False
+        return True
 
     def motion_clearance(self, q0, q1) -> float:
         """Exact clearance [m] along the straight motion q0 -> q1: :meth:`motion_clearances` of one motion."""
@@ -464,6 +484,16 @@ class World:
         return q0[seg] + t[:, None] * delta[seg]
 
     # --- internals -----------------------------------------------------------------
+    def _motion_candidates(self, x0: float, y0: float, x1: float, y1: float):
+        """``(is_disc, row)`` of the obstacles whose grown box overlaps the box ``x0, y0, x1, y1`` [m]."""
+        rows = self._rows
+        if len(rows) <= PAIRWISE_MAX_OBSTACLES:
+            return [(kind, row) for bx0, by0, bx1, by1, kind, row in rows
+                    if bx0 <= x1 and x0 <= bx1 and by0 <= y1 and y0 <= by1]
+        box = self._aabbs
+        near = np.flatnonzero((box[:, 0] <= x1) & (x0 <= box[:, 2]) & (box[:, 1] <= y1) & (y0 <= box[:, 3]))
+        return [rows[k][4:] for k in near.tolist()]
+
     def _pair_minima(self, a, b, rows, cols, m: int) -> np.ndarray:
         """(m,) least signed distance [m] of segment ``a[i] -> b[i]`` over the obstacles paired with it.
 
@@ -526,6 +556,40 @@ class World:
         x0, y0, x1, y1 = box
         shape = fcl.Box(x1 - x0, y1 - y0, PRISM_HEIGHT)
         return fcl.CollisionObject(shape, fcl.Transform(np.array([(x0 + x1) / 2, (y0 + y1) / 2, 0.0])))
+
+
+def _segment_disc(ax: float, ay: float, dx: float, dy: float, cx: float, cy: float, rad: float) -> float:
+    """:func:`kns_ompl.geometry.segment_disc_distance` of one segment and disc, in Python floats (same bits)."""
+    ux, uy = cx - ax, cy - ay
+    den = dx * dx + dy * dy
+    t = min(max((ux * dx + uy * dy) / den if den != 0 else 0.0, 0.0), 1.0)
+    ex, ey = ux - t * dx, uy - t * dy
+    return math.sqrt(ex * ex + ey * ey) - rad
+
+
+def _segment_box(ax: float, ay: float, dx: float, dy: float, x0: float, y0: float, x1: float, y1: float) -> float:
+    """:func:`kns_ompl.geometry.segment_box_distance` of one segment and box, in Python floats (same bits)."""
+    hx, hy = (x1 - x0) / 2, (y1 - y0) / 2
+    ux, uy = ax - (x0 + x1) / 2, ay - (y0 + y1) / 2
+    length2 = dx * dx + dy * dy
+    ts = [0.0, 1.0]
+    for sx, sy in ((-1, -1), (-1, 1), (1, -1), (1, 1)):
+        ts.append(_ratio((sx * hx - ux) * dx + (sy * hy - uy) * dy, length2))
+    ts.append(_ratio(-ux, dx))
+    ts.append(_ratio(-uy, dy))
+    for sx, sy in ((1, 1), (1, -1), (-1, 1), (-1, -1)):
+        ts.append(_ratio(hx - hy - sx * ux + sy * uy, sx * dx - sy * dy))
+    best = math.inf
+    for t in ts:
+        t = min(max(t, 0.0), 1.0)
+        qx, qy = abs(ux + t * dx) - hx, abs(uy + t * dy) - hy
+        px, py = max(qx, 0.0), max(qy, 0.0)
+        best = min(best, math.sqrt(px * px + py * py) + min(max(qx, qy), 0.0))
+    return best
+
+
+def _ratio(num: float, den: float) -> float:
+    return num / den if den != 0 else 0.0
 
 
 class _AabbGrid:

@@ -80,6 +80,8 @@ def signed_distance_to_obstacles(points, discs=(), boxes=(), robot_radius: float
 # distance from a point of the segment to an obstacle, minus the robot radius. The kernels take
 # broadcastable arrays (segment start ``a``, direction ``ab = b - a``, obstacle rows), so one
 # implementation serves every segment against every obstacle and lists of (segment, obstacle) pairs.
+# Norms are sqrt(x*x + y*y) (not hypot), so a scalar evaluation in the same order gives the same bits
+# (:mod:`kns_ompl.collision` checks single motions that way, for OMPL's per-motion callback).
 
 
 def segment_disc_distance(a, ab, discs) -> np.ndarray:
@@ -94,7 +96,8 @@ def segment_disc_distance(a, ab, discs) -> np.ndarray:
     ux, uy = d[..., 0] - a[..., 0], d[..., 1] - a[..., 1]
     dx, dy = ab[..., 0], ab[..., 1]
     t = np.clip(_ratio(ux * dx + uy * dy, dx * dx + dy * dy), 0.0, 1.0)
-    return np.hypot(ux - t * dx, uy - t * dy) - d[..., 2]
+    ex, ey = ux - t * dx, uy - t * dy
+    return np.sqrt(ex * ex + ey * ey) - d[..., 2]
 
 
 def segment_box_distance(a, ab, boxes) -> np.ndarray:
@@ -127,7 +130,8 @@ def segment_box_distance(a, ab, boxes) -> np.ndarray:
     t = np.clip(np.stack(t, axis=-1), 0.0, 1.0)  # (..., 12)
     qx = np.abs(ux[..., None] + t * dx[..., None]) - hx[..., None]
     qy = np.abs(uy[..., None] + t * dy[..., None]) - hy[..., None]
-    field = np.hypot(np.maximum(qx, 0.0), np.maximum(qy, 0.0)) + np.minimum(np.maximum(qx, qy), 0.0)
+    px, py = np.maximum(qx, 0.0), np.maximum(qy, 0.0)
+    field = np.sqrt(px * px + py * py) + np.minimum(np.maximum(qx, qy), 0.0)
     return field.min(axis=-1)
 
 

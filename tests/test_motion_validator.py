@@ -41,12 +41,12 @@ def segments():
 
 
 def reference_clearance(a, b):
-    return min([segment_disc(a, b, d) for d in DISCS] + [segment_box(a, b, x) for x in BOXES]) - RADIUS
+    return np.minimum(segment_disc(a, b, DISCS).min(axis=1), segment_box(a, b, BOXES).min(axis=1)) - RADIUS
 
 
 def test_motion_clearances_equal_the_independent_exact_distance(world, segments):
     a, b = segments
-    expected = np.array([reference_clearance(p, q) for p, q in zip(a, b)])
+    expected = reference_clearance(a, b)
     got = world.motion_clearances(a, b)
     assert (expected < 0).sum() > 100 and (expected > 0).sum() > 100
     np.testing.assert_allclose(got, expected, rtol=0, atol=1e-9)
