@@ -18,9 +18,22 @@ touching an obstacle, the (negative) clearance is minus the penetration depth
 from the exact planar formula (:mod:`kns_ompl.geometry`): FCL's EPA gives
 depths only to about 1e-4 m, and not reproducibly.
 
+Straight motions are checked exactly, not by sampling: the robot translating
+from q0 to q1 sweeps a capsule, and :meth:`World.motion_clearances` gives its
+distance to every obstacle in closed form (:mod:`kns_ompl.geometry`), after a
+numpy broad phase on boxes. A motion is valid when both ends are inside the
+bounds (a box, so the whole segment is) and that clearance is > 0: touching
+counts as a collision, as for states. :meth:`World.motion_valid` (one motion,
+OMPL's per-motion callback through
+:class:`kns_ompl.motion_validator.ExactMotionValidator`) and
+:meth:`World.motions_valid` (many, numpy) give the same verdicts bit for bit;
+:meth:`World.path_check` gives a path's validity and exact minimum clearance
+from one computation. OMPL's sampled rule stays available as
+:meth:`World.sampled_motion_valid` / :meth:`World.sampled_path_valid`.
+
 A World is not thread-safe: it moves one robot object between queries.  Its
-geometry is fixed at construction (use :meth:`World.inflated` or a new
-World for other obstacles, radius or bounds).
+geometry is fixed at construction (use :meth:`World.inflated`, cached per
+margin, or a new World for other obstacles, radius or bounds).
 """
 
 from __future__ import annotations
@@ -86,8 +99,9 @@ class World:
         ``[[xmin, ymin], [xmax, ymax]]`` the robot centre must stay in; ``None``
         for unbounded.
     resolution : float [m], optional
-        Spacing of the states checked along a motion; default
-        :func:`default_resolution`.
+        Spacing of the states of the sampled motion check and of the averaged
+        measures (mean clearance, collision risk); default
+        :func:`default_resolution`. Exact motion checks do not use it.
     """
 
     def __init__(self, discs=(), boxes=(), robot_radius: float = 0.5, bounds=None, resolution=None):
@@ -285,7 +299,9 @@ class World:
         ``planar`` may pass :meth:`planar_clearances` of ``points``. The states
         whose planar clearance is within a rounding pad of the least one are
         measured with FCL; the result is bit for bit the FCL minimum.
-        ``inf`` for no points or no obstacles.
+        ``inf`` for no points or no obstacles. This is the minimum over these
+        states only; a path's minimum over its whole segments is
+        :meth:`path_clearance`.
         """
         pts = np.asarray(points, dtype=float).reshape(-1, 2)
         if not len(pts) or not self._objects:

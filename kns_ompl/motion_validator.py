@@ -18,10 +18,11 @@ post-processors call through ``si.checkMotion``.
 Binding quirk (ompl 2.x, nanobind): OMPL's 3-argument
 ``checkMotion(s1, s2, lastValid)``, which KPIECE1, BKPIECE1 and LBKPIECE1
 call, cannot be overridden from Python; the binding answers it with the
-2-argument ``checkMotion`` and leaves ``lastValid`` as the caller set it
-(KPIECE1: the motion's end state, fraction 0). Those planners therefore
-never keep the valid part of a rejected motion: conservative, just less
-progress per rejected extension. OMPL's own motion counters
+2-argument ``checkMotion`` and leaves ``lastValid`` as the caller set it.
+KPIECE1 and BKPIECE1 set (end state, 0), so they never keep the valid part
+of a rejected motion: conservative, just less progress per rejected
+extension. LBKPIECE1 leaves the fraction uninitialised (see
+``docs/postprocessors.md``, Validity). OMPL's own motion counters
 (``getValidMotionCount`` ...) are C++ members a Python subclass cannot
 update, so this class counts in Python and overrides their getters.
 """

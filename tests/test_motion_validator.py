@@ -195,3 +195,33 @@ def test_reported_values_come_from_the_exact_check():
     assert not array_to_path(problem.si, path).check()
     assert solution_properties(path, world) == {"correct solution BOOLEAN": False,
                                                 "correct solution strict BOOLEAN": False}
+
+
+def test_single_motion_kernels_give_the_numpy_bits(segments):
+    from kns_ompl.collision import _segment_box, _segment_disc
+    from kns_ompl.geometry import segment_box_distance, segment_disc_distance
+
+    a, b = segments
+    ab = b - a
+    for rows, scalar, vector in ((DISCS, _segment_disc, segment_disc_distance),
+                                 (BOXES, _segment_box, segment_box_distance)):
+        expected = vector(a[:, None], ab[:, None], rows)
+        got = [[scalar(*p, *d, *row) for row in rows.tolist()] for p, d in zip(a.tolist(), ab.tolist())]
+        np.testing.assert_array_equal(np.array(got), expected)
+
+
+def test_evaluate_degenerate_and_bad_paths(world):
+    from kns_ompl.errors import PathError
+
+    one = evaluate([[0.0, -5.0]], world)
+    assert one["valid"] and one["min_clearance"] == pytest.approx(world.clearance((0.0, -5.0)), abs=1e-12)
+    repeated = evaluate([[0.0, -5.0], [0.0, -5.0], [1.0, -5.0]], world)
+    assert repeated["valid"] and repeated["min_clearance"] == pytest.approx(world.path_clearance(
+        [[0.0, -5.0], [1.0, -5.0]]), abs=0)
+    inside = evaluate([[2.0, 3.0]], world)  # at a disc centre: penetration depth 1.0 + 0.4
+    assert not inside["valid"] and inside["min_clearance"] == pytest.approx(-1.4, abs=1e-12)
+    assert inside["safety_score"] == 0.0
+    with pytest.raises(PathError, match="non-finite"):
+        evaluate([[0.0, 0.0], [np.nan, 1.0]], world)
+    with pytest.raises(PathError, match="planar"):
+        evaluate(np.zeros((3, 3)), world)

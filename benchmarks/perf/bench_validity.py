@@ -98,8 +98,9 @@ class AnalyticChecker(ob.StateValidityChecker):
 
 
 def _problem(scenario, checker: str):
-    """``make_problem(scenario)``, with the analytic checker swapped in for ``"python"``."""
-    problem = make_problem(scenario)
+    """``make_problem(scenario)`` with OMPL's sampled motion validator (it calls the state checker at
+    every checked state), the analytic checker swapped in for ``"python"``."""
+    problem = make_problem(scenario, motion="sampled")
     if checker == "python":
         s = scenario
         problem.checker = AnalyticChecker(problem.si, s.discs, s.boxes, s.robot_radius, s.bounds)
@@ -120,23 +121,23 @@ def _state_sets(scenario, world, rng) -> dict:
     return {"free": free, "near": near}
 
 
-def _motion_sets(scenario, world, rng) -> dict:
-    """``{"free": (n, 2, 2), "near": (n, 2, 2)}`` motions [m] of ``MOTION_LENGTH``.
+def _motion_sets(scenario, world, rng, length: float = MOTION_LENGTH, count: int = N_MOTIONS) -> dict:
+    """``{"free": (n, 2, 2), "near": (n, 2, 2)}`` motions [m] of ``length``, n <= ``count``.
 
     Free motions keep ``FREE_CLEARANCE`` along the way; near ones pass a disc
     at a distance within ``NEAR_BAND`` of its surface at their midpoint.
     """
     lo, hi = scenario.bounds
-    a = rng.uniform(lo + MOTION_LENGTH, hi - MOTION_LENGTH, size=(8 * N_MOTIONS, 2))
+    a = rng.uniform(lo + length, hi - length, size=(8 * count, 2))
     angle = rng.uniform(0, 2 * np.pi, len(a))
-    b = a + MOTION_LENGTH * np.column_stack([np.cos(angle), np.sin(angle)])
+    b = a + length * np.column_stack([np.cos(angle), np.sin(angle)])
     mid = (a + b) / 2
     ok = (world.clearances(a) >= FREE_CLEARANCE) & (world.clearances(b) >= FREE_CLEARANCE) & (
         world.clearances(mid) >= FREE_CLEARANCE)
-    free = np.stack([a[ok], b[ok]], axis=1)[:N_MOTIONS]
-    near_mid = _state_sets(scenario, world, rng)["near"][:N_MOTIONS]
+    free = np.stack([a[ok], b[ok]], axis=1)[:count]
+    near_mid = _state_sets(scenario, world, rng)["near"][:count]
     angle = rng.uniform(0, 2 * np.pi, len(near_mid))
-    half = 0.5 * MOTION_LENGTH * np.column_stack([np.cos(angle), np.sin(angle)])
+    half = 0.5 * length * np.column_stack([np.cos(angle), np.sin(angle)])
     near = np.stack([near_mid - half, near_mid + half], axis=1)
     return {"free": free, "near": near}
 

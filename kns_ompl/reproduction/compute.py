@@ -150,10 +150,9 @@ def analytic_min_clearance(path, scenario: Scenario, spacing: float = ANALYTIC_S
 def evaluate_path(path, problem: OmplProblem) -> dict:
     """All measures of one path, with FCL clearance and (prefixed ``centre_``) centre-distance clearance.
 
-    Keys: those of :func:`kns_ompl.postprocess.evaluate.evaluate` (surface
-    clearance from FCL, sampled every ``world.resolution`` m), with its motion
-    check ``valid`` (every state along every segment at ``world.resolution`` is
-    collision-free) also under ``fcl_valid``; ``centre_min_clearance``,
+    Keys: those of :func:`kns_ompl.postprocess.evaluate.evaluate` (validity and
+    minimum surface clearance from the exact motion check, over every point of
+    every segment), with ``valid`` also under ``fcl_valid``; ``centre_min_clearance``,
     ``centre_mean_clearance``, ``centre_collision_risk``, ``centre_safety_score``
     (the same with the distance to the obstacle centres); ``analytic_min_clearance`` [m].
     """

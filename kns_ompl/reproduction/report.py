@@ -16,7 +16,6 @@ import numpy as np
 
 from ..cli._common import jsonable
 from . import paper_data
-from ..collision import max_undetected_penetration
 from .compute import METHOD_LABELS, METHODS, NAMED_RULES, sweep_at
 
 __all__ = ["render_report", "write_outputs", "write_text_atomic", "REPORT_NAME", "RESULTS_NAME"]
@@ -187,9 +186,9 @@ def _setup(results: dict, info: dict) -> str:
         "- **Measures** (`docs/metrics.md`): the paper gives no formula for any Table 5 measure, so each has one "
         "documented definition. Clearance is measured two ways: the FCL signed distance from the robot's disc to "
         "the nearest obstacle disc (\"surface\"), and the distance from the path to the nearest obstacle *centre* "
-        "(\"centre\", the paper's obstacles being points). Validity is OMPL's motion check (FCL, every "
-        f"{s['collision_resolution']:g} m along every segment), cross-checked analytically every "
-        f"{s['analytic_spacing'] * 100:g} cm.",
+        "(\"centre\", the paper's obstacles being points). Validity and the surface minimum clearance come "
+        "from the exact motion check (the robot's disc swept along every segment), cross-checked analytically "
+        f"every {s['analytic_spacing'] * 100:g} cm.",
         "- **Shortest path**: `kns_ompl.shortest_path` (tangent visibility graph + Dijkstra; exact for discs, "
         "`docs/shortest-path.md`), for the robot centre among discs of radius 1.5 m, within the scenario bounds.",
     ])
@@ -453,13 +452,11 @@ def _claims(results: dict) -> str:
                     "there, collision-free in at most"], rows, align="lrlr")
     av = results["claims"]["obstacle_avoidance"]
     n = c1["of"]
-    res = results["settings"]["collision_resolution"]
-    miss = max_undetected_penetration(res, results["settings"]["grown_radius"])
     rows = [[_label(m), f"{v['collision_free_fcl']} / {n}" if m != "shortest" else "—",
              f"{v['collision_free_analytic']} / {n}", _f(v["min_clearance_fcl"], 4),
              _f(v["min_clearance_analytic"], 4)] for m, v in av.items()]
-    avoid = _table(["method", "collision-free (FCL, OMPL motion check)", "collision-free (analytic)",
-                    "smallest min clearance, FCL [m]", "smallest min clearance, analytic [m]"], rows)
+    avoid = _table(["method", "collision-free (exact motion check)", "collision-free (analytic)",
+                    "smallest min clearance, exact [m]", "smallest min clearance, analytic [m]"], rows)
     envs = list(av["kns"]["environments"])
     per = _table(["env"] + envs, [[f"{_label(m)} min clearance [m]"] + [
         _f(av[m]["environments"][e]["min_clearance_analytic"], 3) for e in envs]
@@ -474,9 +471,9 @@ def _claims(results: dict) -> str:
         "holds at any threshold, and the thresholds at which it holds in all of them:",
         sweep,
         "### \"KNS retains obstacle avoidance\"",
-        "For every path: is it collision-free? This is checked with FCL along the segments (OMPL's motion "
-        f"check, one state every {res:g} m; between checked states it can miss an overlap of up to "
-        f"{miss * 1000:.1f} mm with a grown disc) and analytically (every 1 cm, exact to 1e-5 m). And what is its "
+        "For every path: is it collision-free? This is checked with the exact motion check (the robot's disc "
+        "swept along every segment, the check OMPL's planners and simplifier use here; see docs/metrics.md) and "
+        "analytically (every 1 cm, exact to 1e-5 m). And what is its "
         f"smallest clearance? \"Smallest\" below is over the {n} environments. The shortest path touches the "
         "grown obstacles by construction; its arcs are drawn as chords, which cut 0.2 mm deep.",
         avoid,
@@ -487,15 +484,21 @@ def _claims(results: dict) -> str:
         f"its smallest clearance is {av['kns']['min_clearance_analytic']:.2f} m, the APF's "
         f"{av['apf']['min_clearance_analytic']:.2f} m. Readings "
         "that drop more do collide (see the \"collision-free\" columns of the KNS sweep). `kns-safe` checks "
-        "every shortcut it makes, so a collision-free input gives a collision-free output by construction (up to "
-        "what the motion check can miss). OMPL's shortcutters also check every motion, but only at the sampled "
-        "states. Pulled tight against the "
-        "obstacles, their segments dip into the grown discs between checked states: by up to "
-        f"{-min(av[k]['min_clearance_analytic'] for k in OMPL_METHODS) * 1000:.1f} mm (analytic), in "
-        + ", ".join(f"{n - av[k]['collision_free_analytic']} of {n} ({_label(k)})" for k in OMPL_METHODS
-                    if av[k]["collision_free_analytic"] < n)
-        + ". These overlaps are within what a check at that spacing can miss.",
+        "every shortcut it makes, so a collision-free input gives a collision-free output by construction. "
+        + _ompl_avoidance_sentence(av, n),
     ])
+
+
+def _ompl_avoidance_sentence(av: dict, n: int) -> str:
+    """What the OMPL shortcutters' paths do near the obstacles, from the exact check."""
+    least = min(av[k]["min_clearance_fcl"] for k in OMPL_METHODS)
+    colliding = [f"{n - av[k]['collision_free_fcl']} of {n} ({_label(k)})" for k in OMPL_METHODS
+                 if av[k]["collision_free_fcl"] < n]
+    if not colliding:
+        return ("OMPL's shortcutters ask the same exact motion check, so their paths stay collision-free too, "
+                f"although they are pulled tight against the obstacles: smallest clearance {least * 1000:.1f} mm.")
+    return (f"OMPL's shortcutters ask the same motion check, yet {', '.join(colliding)} collide, by up to "
+            f"{-least * 1000:.1f} mm.")
 
 
 def _limit(results: dict, validation: dict | None) -> str:
