@@ -107,7 +107,7 @@ def _summary(results: dict, validation: dict | None) -> str:
         f"{c1['of']} with the report's KNS" + (f" (fails in {', '.join(fails)})" if fails else "") + "; "
         + _claim_sweep_sentence(c1) + ".",
         f"- **Claim \"KNS retains obstacle avoidance\"**: KNS paths are collision-free in "
-        f"{av['kns']['collision_free_fcl']} of {n} (FCL along the segments) and {av['kns']['collision_free_analytic']}"
+        f"{av['kns']['collision_free_fcl']} of {n} (exact motion check) and {av['kns']['collision_free_analytic']}"
         f" of {n} (analytic), smallest clearance {av['kns']['min_clearance_analytic']:.3f} m; KNS-safe "
         f"{av['kns-safe']['collision_free_fcl']}/{n}, smallest clearance "
         f"{av['kns-safe']['min_clearance_analytic']:.3f} m. "
