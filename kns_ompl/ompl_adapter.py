@@ -224,7 +224,7 @@ def as_waypoints(waypoints, dim: int | None = None) -> np.ndarray:
 
 
 def motion_check_states(space: ob.StateSpace, waypoints, count_factor: int | None = None) -> np.ndarray:
-    """The states ``PathGeometric.check()`` tests along ``waypoints``, as an (M, d) array.
+    """The states ``PathGeometric.check()`` tests along ``waypoints`` with OMPL's sampled validator, (M, d).
 
     OMPL's check tests the first state, then each motion with the
     ``DiscreteMotionValidator``: its end state and the states at ``j / nd`` of
@@ -255,7 +255,9 @@ def motion_check_states(space: ob.StateSpace, waypoints, count_factor: int | Non
 
 
 def check_path(world: World, space: ob.StateSpace, waypoints, count_factor: int | None = None) -> bool:
-    """``PathGeometric.check()`` for a path checked by :class:`FclStateValidityChecker`, vectorised.
+    """``PathGeometric.check()`` under OMPL's sampled motion validator (``make_problem(..., motion="sampled")``).
+
+    For the default exact validator, ``check()`` is :meth:`World.path_valid`.
 
     Tests exactly the states OMPL tests (:func:`motion_check_states`) with
     :meth:`World.states_valid`, the checker's own rule, at once instead of one

@@ -29,6 +29,7 @@ import _common as C  # noqa: E402
 import bench_grid_apf  # noqa: E402
 import bench_harness  # noqa: E402
 import bench_kns  # noqa: E402
+import bench_motion_validator  # noqa: E402
 import bench_rdp  # noqa: E402
 import bench_validity  # noqa: E402
 
@@ -37,6 +38,7 @@ BENCHES = {
     "rdp": bench_rdp,
     "grid_apf": bench_grid_apf,
     "validity": bench_validity,
+    "motion_validator": bench_motion_validator,
     "harness": bench_harness,
 }
 PACKAGES = ("kns-ompl", "numpy", "numba", "shapely", "simplification", "rdp", "ompl", "python-fcl")
@@ -132,6 +134,17 @@ def rdp_targets(rows: list[dict]) -> list[dict]:
     return out
 
 
+def motion_validator_targets(rows: list[dict]) -> list[dict]:
+    per_call = [r for r in rows if r["call"] == "checkMotion"]
+    rrt = next(r for r in rows if r["call"] == "RRTConnect solve")
+    slowest = min(per_call, key=lambda r: r["ratio"])
+    return [{"what": "exact motion validator no slower than OMPL's sampled one: sampled / exact per `checkMotion` "
+                     f"(worst row: {slowest['length_m']:.1f} m, {slowest['kind']})",
+             "value": C.fmt_ratio(slowest["ratio"]), "target": ">= 1", "met": slowest["ratio"] >= 1.0},
+            {"what": "RRTConnect on SE07, median solve, sampled / exact validator",
+             "value": C.fmt_ratio(rrt["ratio"]), "target": ">= 1", "met": rrt["ratio"] >= 1.0}]
+
+
 def validity_targets(rows: list[dict]) -> list[dict]:
     r = next(r for r in rows if r["call"] == "RRTConnect solve")
     free = next(r for r in rows if r["call"] == "isValid" and r["kind"] == "free")
@@ -202,6 +215,13 @@ def main(argv: list[str] | None = None) -> int:
                          "Median cost per call through `SpaceInformation` into the Python checker; ratio = "
                          "plain-Python analytic checker / ours (above 1: ours is faster).",
                          bench_validity.markdown(results["validity"])))
+    if "motion_validator" in results:
+        targets += motion_validator_targets(results["motion_validator"])
+        sections.append(("Motion checking through OMPL (`kns_ompl.motion_validator`)",
+                         "Median cost per `si.checkMotion`, RRTConnect solve and `ompl-rope` run with the exact "
+                         "validator (default) and OMPL's sampled one on the same problem; ratio = sampled / exact "
+                         "(above 1: exact is faster).",
+                         bench_motion_validator.markdown(results["motion_validator"])))
     if "harness" in results:
         targets += bench_harness.targets(results["harness"])
         sections.append(("Benchmark harness (`kns-ompl bench`)", "", bench_harness.markdown(results["harness"])))
