@@ -377,14 +377,15 @@ class World:
     def motions_valid(self, q0, q1) -> np.ndarray:
         """Exact check of each straight motion ``q0[m] -> q1[m]``, (M, 2) [m] each; (M,) bool.
 
-        True when both ends are inside the bounds (a box, so the whole segment
-        is) and the robot touches no obstacle anywhere along the segment:
+        True when both ends are finite and inside the bounds (a box, so the whole
+        segment is) and the robot touches no obstacle anywhere along the segment:
         exact clearance > 0 (touching counts as a collision, as for states).
         Only obstacles whose grown box overlaps the segment's box are measured.
         """
         a = np.asarray(q0, dtype=float).reshape(-1, 2)
         b = np.asarray(q1, dtype=float).reshape(-1, 2)
         ok = self.points_in_bounds(a) & self.points_in_bounds(b)
+        ok &= np.isfinite(a).all(axis=1) & np.isfinite(b).all(axis=1)
         if not self._objects:
             return ok
         box = self._aabbs
@@ -408,8 +409,11 @@ class World:
         """
         ax, ay, bx, by = float(q0[0]), float(q0[1]), float(q1[0]), float(q1[1])
         box = self._box
-        if box is not None and not (box[0] <= ax <= box[2] and box[1] <= ay <= box[3]
-                                    and box[0] <= bx <= box[2] and box[1] <= by <= box[3]):
+        if box is None:
+            if not math.isfinite(ax + ay + bx + by):
+                return False
+        elif not (box[0] <= ax <= box[2] and box[1] <= ay <= box[3]
+                  and box[0] <= bx <= box[2] and box[1] <= by <= box[3]):  # also False for NaN
             return False
         if self._grid is None:
             return True

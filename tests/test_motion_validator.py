@@ -86,6 +86,13 @@ def test_path_check_is_the_least_segment_clearance(world):
     assert not world.path_valid([[0.0, -5.5], [20.0, -5.5]])  # leaves the bounds
 
 
+def test_non_finite_motions_are_invalid():
+    for w in (World(DISCS, BOXES, robot_radius=RADIUS), World(DISCS, BOXES, robot_radius=RADIUS, bounds=BOUNDS),
+              World(robot_radius=RADIUS)):
+        assert not w.motion_valid((0.0, np.nan), (1.0, -5.0)) and not w.motion_valid((0.0, -5.0), (np.inf, -5.0))
+        assert w.motions_valid([[0.0, np.nan], [0.0, -5.0]], [[1.0, -5.0], [1.0, -5.0]]).tolist() == [False, True]
+
+
 def test_empty_world_and_many_segments():
     empty = World(robot_radius=0.5, bounds=[[0, 0], [1, 1]])
     assert empty.motion_clearances([[0, 0]], [[1, 1]]).tolist() == [np.inf]
