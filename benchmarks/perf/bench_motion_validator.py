@@ -39,11 +39,11 @@ import numpy as np
 
 try:  # imported as part of a package
     from . import _common as C
-    from .bench_validity import _motion_sets
+    from .bench_validity import QUICK_RRT_RUNS, RRT_RUNS, RRT_TIME_LIMIT, _motion_sets
 except ImportError:  # run as a script / imported by file path
     sys.path.insert(0, str(Path(__file__).resolve().parent))
     import _common as C  # type: ignore[no-redef]
-    from bench_validity import _motion_sets  # type: ignore[no-redef]
+    from bench_validity import QUICK_RRT_RUNS, RRT_RUNS, RRT_TIME_LIMIT, _motion_sets  # type: ignore[no-redef]
 
 C.ensure_repo_on_path()
 
@@ -55,10 +55,7 @@ from kns_ompl.scenario import load_scenario  # noqa: E402
 SCENARIO = "SE07"
 #: Motion lengths [m]: a short one and RRTConnect's default range on SE07 (0.2 x the space's extent).
 SHORT_MOTION = 2.0
-#: Seeded RRTConnect runs (full, quick) and the time limit [s] of each.
-RRT_RUNS = 40
-QUICK_RRT_RUNS = 6
-RRT_TIME_LIMIT = 5.0
+# Seeded RRTConnect runs (full, quick) and their time limit [s]: those of bench_validity.
 MOTIONS = ("exact", "sampled")
 
 
