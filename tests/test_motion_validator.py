@@ -41,12 +41,12 @@ def segments():
 
 
 def reference_clearance(a, b):
-    return min([segment_disc(a, b, d) for d in DISCS] + [segment_box(a, b, x) for x in BOXES]) - RADIUS
+    return np.minimum(segment_disc(a, b, DISCS).min(axis=1), segment_box(a, b, BOXES).min(axis=1)) - RADIUS
 
 
 def test_motion_clearances_equal_the_independent_exact_distance(world, segments):
     a, b = segments
-    expected = np.array([reference_clearance(p, q) for p, q in zip(a, b)])
+    expected = reference_clearance(a, b)
     got = world.motion_clearances(a, b)
     assert (expected < 0).sum() > 100 and (expected > 0).sum() > 100
     np.testing.assert_allclose(got, expected, rtol=0, atol=1e-9)
@@ -84,6 +84,13 @@ def test_path_check_is_the_least_segment_clearance(world):
     assert world.path_check(path[:1]) == (world.is_valid(path[0]), world.clearance(path[0]))
     assert world.path_check(np.zeros((0, 2))) == (False, np.inf)
     assert not world.path_valid([[0.0, -5.5], [20.0, -5.5]])  # leaves the bounds
+
+
+def test_non_finite_motions_are_invalid():
+    for w in (World(DISCS, BOXES, robot_radius=RADIUS), World(DISCS, BOXES, robot_radius=RADIUS, bounds=BOUNDS),
+              World(robot_radius=RADIUS)):
+        assert not w.motion_valid((0.0, np.nan), (1.0, -5.0)) and not w.motion_valid((0.0, -5.0), (np.inf, -5.0))
+        assert w.motions_valid([[0.0, np.nan], [0.0, -5.0]], [[1.0, -5.0], [1.0, -5.0]]).tolist() == [False, True]
 
 
 def test_empty_world_and_many_segments():
@@ -195,3 +202,33 @@ def test_reported_values_come_from_the_exact_check():
     assert not array_to_path(problem.si, path).check()
     assert solution_properties(path, world) == {"correct solution BOOLEAN": False,
                                                 "correct solution strict BOOLEAN": False}
+
+
+def test_single_motion_kernels_give_the_numpy_bits(segments):
+    from kns_ompl.collision import _segment_box, _segment_disc
+    from kns_ompl.geometry import segment_box_distance, segment_disc_distance
+
+    a, b = segments
+    ab = b - a
+    for rows, scalar, vector in ((DISCS, _segment_disc, segment_disc_distance),
+                                 (BOXES, _segment_box, segment_box_distance)):
+        expected = vector(a[:, None], ab[:, None], rows)
+        got = [[scalar(*p, *d, *row) for row in rows.tolist()] for p, d in zip(a.tolist(), ab.tolist())]
+        np.testing.assert_array_equal(np.array(got), expected)
+
+
+def test_evaluate_degenerate_and_bad_paths(world):
+    from kns_ompl.errors import PathError
+
+    one = evaluate([[0.0, -5.0]], world)
+    assert one["valid"] and one["min_clearance"] == pytest.approx(world.clearance((0.0, -5.0)), abs=1e-12)
+    repeated = evaluate([[0.0, -5.0], [0.0, -5.0], [1.0, -5.0]], world)
+    assert repeated["valid"] and repeated["min_clearance"] == pytest.approx(world.path_clearance(
+        [[0.0, -5.0], [1.0, -5.0]]), abs=0)
+    inside = evaluate([[2.0, 3.0]], world)  # at a disc centre: penetration depth 1.0 + 0.4
+    assert not inside["valid"] and inside["min_clearance"] == pytest.approx(-1.4, abs=1e-12)
+    assert inside["safety_score"] == 0.0
+    with pytest.raises(PathError, match="non-finite"):
+        evaluate([[0.0, 0.0], [np.nan, 1.0]], world)
+    with pytest.raises(PathError, match="planar"):
+        evaluate(np.zeros((3, 3)), world)
