@@ -15,7 +15,7 @@ from kns_ompl.cli import main as cli_main
 SMALL = """\
 name = "small"
 runs = 3
-time_limit = 0.2
+time_limit = 1.0  # generous: every planner here stops at its first solution; a loaded machine must not change the rows
 memory_limit = 512
 seed = 11
 scenarios = ["SE01", "SE05"]
