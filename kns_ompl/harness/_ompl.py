@@ -1,36 +1,38 @@
 """The harness's calls into the OMPL bindings, in one place (like :mod:`kns_ompl.ompl_adapter`).
 
 - :func:`status_names`: OMPL's ``PlannerStatus`` strings, the ``status`` enum of logs and databases.
-- :func:`plan_run`: one timed, memory-limited ``SimpleSetup.solve`` and OMPL's usual run
-  properties, computed the way ``ompl::tools::Benchmark`` computes them.
+- :func:`benchmark_runs`: runs through ``ompl.tools.Benchmark`` itself, so its run
+  properties, planner-specific properties (``iterations``, ``best cost``) and progress
+  properties (best cost over time) are OMPL's own.
 - :func:`planner_settings`, :func:`setup_text`: the "common properties" and the setup
   description that OMPL's ``Benchmark`` records per planner and per experiment.
 
-Memory limit: OMPL's ``Benchmark`` stops a run when the process's resident memory exceeds
-its memory at the start plus ``maxMem``. A Python termination-condition callback would do
-the same but deadlocks multi-threaded planners (PRM); here a watchdog thread polls the
-resident set size and calls ``terminate()`` on the C++ timed condition instead.
+The Python bindings cannot read ``Planner::getPlannerProgressProperties`` nor add run
+properties in ``setPostRunEvent`` (they get a copy), hence one ``Benchmark`` call per task
+and the harness's own writer for what OMPL does not carry (post-processed paths).
 """
 
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import os
-import threading
 import time
 
 import numpy as np
 from ompl import base as ob
+from ompl import tools as ot
 from ompl import util as ou
 
-from ..ompl_adapter import OmplProblem, check_path, mean_state_clearance, path_to_array
+from ..ompl_adapter import OmplProblem, check_path, mean_state_clearance, path_to_array, seed_ompl
+from .properties import TYPES, parse_value
 
-__all__ = ["CRASH", "status_names", "process_memory", "MemoryWatchdog", "plan_run", "planner_settings",
+__all__ = ["CRASH", "status_names", "process_memory", "PlannedRun", "benchmark_runs", "planner_settings",
            "setup_text", "messages_to"]
 
 CRASH = ob.PlannerStatus.CRASH.value
 MB = 1024.0 * 1024.0
-WATCH_INTERVAL = 0.01   # [s] between two memory checks during a run
+PROGRESS_INTERVAL = 0.05   # [s] between two progress samples (OMPL's default timeBetweenUpdates)
 
 
 @contextlib.contextmanager
@@ -63,118 +65,132 @@ def process_memory() -> int:
         return 0
 
 
-class MemoryWatchdog:
-    """Terminate ``ptc`` once the process grows by more than ``limit_mb`` [MB] during the ``with`` block.
+@dataclasses.dataclass
+class PlannedRun:
+    """One run as ``ompl.tools.Benchmark`` recorded it, plus what the harness measured after it.
 
-    ``reached`` tells afterwards whether it did.
+    Attributes
+    ----------
+    properties : dict
+        ``{"name TYPE": value}``: OMPL's run properties (planner-specific ones such as
+        ``iterations INTEGER`` included; text parsed by :func:`parse_value`), then the
+        path's properties recomputed here at full precision, and ``memory limit reached``.
+    progress : list of dict
+        OMPL's progress samples (``{"time REAL": ..., "best cost REAL": ...}``), oldest first.
+    path : (N, d) ndarray or None
+        The solution path [m] (exact or approximate); None without one.
+    after : object
+        What ``after_run`` returned for this run (None if it raised; see ``error``).
+    seconds : float
+        Wall-clock time of the run [s], from its pre-run event to the end of ``after_run``.
+    error : str or None
     """
 
-    def __init__(self, ptc: ob.PlannerTerminationCondition, limit_mb: float, interval: float = WATCH_INTERVAL):
-        self.ptc = ptc
-        self.limit = float(limit_mb) * MB
-        self.interval = interval
-        self.reached = False
-        self._stop = threading.Event()
-        self._thread = None
-
-    def _watch(self, baseline: int) -> None:
-        while not self._stop.wait(self.interval):
-            if process_memory() - baseline > self.limit:
-                self.reached = True
-                self.ptc.terminate()
-                return
-
-    def __enter__(self) -> "MemoryWatchdog":
-        baseline = process_memory()
-        if baseline:
-            self._thread = threading.Thread(target=self._watch, args=(baseline,), daemon=True)
-            self._thread.start()
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self._stop.set()
-        if self._thread is not None:
-            self._thread.join()
+    properties: dict
+    progress: list
+    path: np.ndarray | None
+    after: object = None
+    seconds: float = 0.0
+    error: str | None = None
 
 
-def plan_run(problem: OmplProblem, planner: ob.Planner, time_limit: float, memory_limit: float
-             ) -> tuple[dict, np.ndarray | None, str | None]:
-    """Plan once on a fresh ``problem`` and measure the run as ``ompl::tools::Benchmark`` does.
+def benchmark_runs(problem: OmplProblem, planners: list, seeds: list[int], time_limit: float,
+                   memory_limit: float, after_run=None, progress_interval: float = PROGRESS_INTERVAL
+                   ) -> list[PlannedRun]:
+    """One run of each of ``planners`` on ``problem``, through ``ompl.tools.Benchmark``.
+
+    OMPL's own benchmark runs them (run properties, planner-specific properties,
+    progress properties, time and memory limits), with ``runCount = 1`` per planner:
+    every planner instance is built by the caller after seeding OMPL with its run's
+    seed, and OMPL is seeded again in the pre-run event, so a run gives the same
+    values whichever runs share its call. In the post-run event (whose properties are
+    a copy, so nothing is added there) the path is read from the problem and
+    ``after_run(index, path)`` is called; its return value is kept.
 
     Parameters
     ----------
     problem : OmplProblem
         Not solved before.
-    planner : ompl.base.Planner
+    planners : list of ompl.base.Planner
+        One per run, with distinct objects (they may share a name).
+    seeds : list of int
+        OMPL seed of each run.
     time_limit : float [s]
     memory_limit : float [MB]
-        Resident memory the run may add before planning is stopped.
+        Memory the process may add during the call before a run is stopped (OMPL's ``maxMem``).
+    after_run : callable, optional
+        ``after_run(index, path or None) -> object``, called after each run.
+    progress_interval : float [s]
+        Time between two progress samples (OMPL's ``timeBetweenUpdates``).
 
     Returns
     -------
-    properties : dict
-        ``{"time REAL": ..., ...}``: time, memory, status, solved, valid segment fraction,
-        graph states/motions, memory limit reached and, when a path exists, approximate
-        solution, solution difference/length/smoothness/clearance/segments and correct
-        solution (strict). Booleans as bool, missing values absent.
-    path : (N, 2) ndarray or None
-        The solution path [m] (exact or approximate); None without one.
-    error : str or None
-        The exception text when the planner raised (status is then ``Crash``).
+    list of PlannedRun, one per planner, in order.
     """
-    setup, si = problem.setup, problem.si
-    setup.setPlanner(planner)
-    error = None
-    status = CRASH
-    reached = False
-    elapsed = 0.0
-    try:
-        setup.setup()
-        validator = si.getMotionValidator()
-        validator.resetMotionCounter()
-        t0 = time.perf_counter()  # as OMPL's RunPlanner: the clock starts before the condition's
+    setup, si, space, world = problem.setup, problem.si, problem.space, problem.world
+    bench = ot.Benchmark(setup, "kns-ompl")
+    for planner in planners:
+        bench.addPlanner(planner)
+    collected: list[dict] = []
+    clock = [0.0]
+
+    def pre_run(_planner) -> None:
+        seed_ompl(seeds[len(collected)])
+        clock[0] = time.perf_counter()
+
+    def post_run(planner, _copy) -> None:
+        index, path, extra = len(collected), None, {}
+        record = {"after": None, "error": None}
+        collected.append(record)
         try:
-            ptc = ob.timedPlannerTerminationCondition(float(time_limit))
-            with MemoryWatchdog(ptc, memory_limit) as watchdog:
-                status = setup.solve(ptc).getStatus().value
-        finally:
-            elapsed = time.perf_counter() - t0
-        reached = watchdog.reached
-        fraction = validator.getValidMotionFraction()
-    except Exception as exc:  # a planner bug: recorded as OMPL records a crash
-        error = f"{planner.getName()}: {type(exc).__name__}: {exc}"
-        fraction = None
-    props = {
-        "time REAL": elapsed,
-        "memory REAL": process_memory() / MB,
-        "status ENUM": status,
-        "solved BOOLEAN": error is None and setup.haveExactSolutionPath(),
-        "valid segment fraction REAL": fraction,
-        "memory limit reached BOOLEAN": reached,
-    }
-    data = ob.PlannerData(si)
-    planner.getPlannerData(data)
-    props["graph states INTEGER"] = data.numVertices()
-    props["graph motions INTEGER"] = data.numEdges()
-    if error is not None or not setup.haveSolutionPath():
-        return props, None, error
-    pdef = setup.getProblemDefinition()
-    path = setup.getSolutionPath()
-    waypoints = path_to_array(path, si.getStateDimension())
-    space, world = problem.space, problem.world
-    # check() and clearance() on the array: the same states and values as OMPL's per-state callbacks
-    props.update({
-        "approximate solution BOOLEAN": pdef.hasApproximateSolution(),
-        "solution difference REAL": pdef.getSolutionDifference(),
-        "solution length REAL": path.length(),
-        "solution smoothness REAL": path.smoothness(),
-        "solution clearance REAL": mean_state_clearance(world, waypoints),
-        "solution segments INTEGER": path.getStateCount() - 1,
-        "correct solution BOOLEAN": check_path(world, space, waypoints),
-        "correct solution strict BOOLEAN": check_path(world, space, waypoints,
-                                                      4 * space.getValidSegmentCountFactor()),
-    })
-    return props, waypoints, None
+            if setup.haveSolutionPath():
+                pdef, solution = setup.getProblemDefinition(), setup.getSolutionPath()
+                path = path_to_array(solution, si.getStateDimension())
+                # as OMPL's Benchmark computes them, at full precision; check() and clearance() on the array
+                extra = {
+                    "approximate solution BOOLEAN": pdef.hasApproximateSolution(),
+                    "solution difference REAL": pdef.getSolutionDifference(),
+                    "solution length REAL": solution.length(),
+                    "solution smoothness REAL": solution.smoothness(),
+                    "solution clearance REAL": mean_state_clearance(world, path),
+                    "solution segments INTEGER": solution.getStateCount() - 1,
+                    "correct solution BOOLEAN": check_path(world, space, path),
+                    "correct solution strict BOOLEAN": check_path(world, space, path,
+                                                                  4 * space.getValidSegmentCountFactor()),
+                }
+            planner.clear()  # the run's graph is recorded; free it
+            if after_run is not None:
+                record["after"] = after_run(index, path)
+        except Exception as exc:  # noqa: BLE001 - recorded, never raised through OMPL
+            record["error"] = f"{planner.getName()}: {type(exc).__name__}: {exc}"
+        record.update(path=path, extra=extra, seconds=time.perf_counter() - clock[0])
+
+    bench.setPreRunEvent(pre_run)
+    bench.setPostRunEvent(post_run)
+    request = ot.Request()
+    request.maxTime = float(time_limit)
+    request.maxMem = float(memory_limit)
+    request.runCount = 1
+    request.displayProgress = False
+    request.saveConsoleOutput = False   # OMPL would write a *.console file into the working directory
+    request.simplify = False            # the configured post-processors take that role
+    request.timeBetweenUpdates = float(progress_interval)
+    start_mb = process_memory() / MB
+    bench.benchmark(request)
+    data = bench.getRecordedExperimentData()
+    runs = []
+    for record, entry in zip(collected, data.planners):
+        props = {name: parse_value(name, text) for name, text in entry.runs[0].to_dict().items()
+                 if name.split()[-1] in TYPES}
+        props.update(record["extra"])
+        memory = props.get("memory REAL")
+        props["memory limit reached BOOLEAN"] = memory is not None and memory - start_mb > memory_limit
+        samples = entry.runsProgressData[0] if len(entry.runsProgressData) else []
+        progress = [{name: parse_value(name, text) for name, text in sample.to_dict().items()}
+                    for sample in samples]
+        runs.append(PlannedRun(props, progress, record["path"], record["after"], record["seconds"],
+                               record["error"]))
+    return runs
 
 
 def _declared(text: str, header: str) -> dict[str, str]:

@@ -24,13 +24,19 @@ from .config import BenchmarkConfig
 from .db import BenchmarkDB, ExperimentRecord, PlannerRecord, parse_settings
 from .logfile import block_text, format_log, log_name, write_log
 from .progress import Progress
+from .properties import pipeline_label
 from .runner import CONSOLE_FILE, LocalExecutor, Task, build_planner, derive_seed
 
-__all__ = ["run_benchmark", "BenchmarkSummary", "ExperimentPlan", "plan_experiments", "export_log", "DB_FILE"]
+__all__ = ["run_benchmark", "BenchmarkSummary", "ExperimentPlan", "plan_experiments", "batch_tasks", "export_log",
+           "DB_FILE", "RUNS_PER_TASK"]
 
 DB_FILE = "benchmark.db"
 #: Changes when the runs' properties change meaning, so --resume never mixes the two.
-PROPERTIES_VERSION = 1
+PROPERTIES_VERSION = 2
+#: Most runs of one planner that one task (one ``ompl.tools.Benchmark`` call) holds [-].
+RUNS_PER_TASK = 20
+#: With several workers, aim for at least this many tasks per worker [-] (load balance).
+TASKS_PER_WORKER = 8
 
 
 @dataclasses.dataclass
@@ -41,12 +47,22 @@ class ExperimentPlan:
     config_hash: str
     record: ExperimentRecord
     planners: dict          # planner label -> PlannerRecord
-    tasks: list             # every Task, in execution order
+    tasks: list             # one single-run Task per (planner, run), in execution order
+    pipelines: dict = dataclasses.field(default_factory=dict)  # (planner label, post label) -> PlannerRecord
     done: set = dataclasses.field(default_factory=set)   # (planner label, run index) in the database
 
     @property
     def pending(self) -> list:
-        return [t for t in self.tasks if (t.planner.label, t.run) not in self.done]
+        """The single-run tasks not yet in the database."""
+        return [t for t in self.tasks if (t.planner.label, t.runs[0]) not in self.done]
+
+    def records(self) -> list:
+        """Planner records in log order: each planner, then its post-processed entries ``P+K``."""
+        out = []
+        for label, record in self.planners.items():
+            out.append(record)
+            out += [rec for (p, _), rec in self.pipelines.items() if p == label]
+        return out
 
     @property
     def complete(self) -> bool:
@@ -85,8 +101,8 @@ def _cpu_info() -> str:
     return ""
 
 
-def _fingerprint(config: BenchmarkConfig, name: str, scenario) -> str:
-    """``cfg-`` and 16 hex digits identifying everything that decides an experiment's rows."""
+def _fingerprint(config: BenchmarkConfig, name: str, scenario) -> int:
+    """A 60-bit integer identifying everything that decides an experiment's rows (an INTEGER property)."""
     s = scenario
     data = {
         "version": PROPERTIES_VERSION, "experiment": name,
@@ -94,30 +110,12 @@ def _fingerprint(config: BenchmarkConfig, name: str, scenario) -> str:
                      s.boxes.tolist(), s.goal_tolerance, s.collision_resolution, s.planner_params],
         "planners": [(p.name, p.label, p.params) for p in config.planners],
         "postprocessors": [(p.name, p.label, p.resolved) for p in config.postprocessors],
+        "simplifier": config.simplifier,
         "runs": config.runs, "time_limit": config.time_limit, "memory_limit": config.memory_limit,
         "seed": config.seed,
     }
     text = json.dumps(data, sort_keys=True, default=str)
-    return "cfg-" + hashlib.blake2b(text.encode(), digest_size=8).hexdigest()
-
-
-def _setup_header(config: BenchmarkConfig, name: str, scenario) -> str:
-    from ..postprocess import format_spec
-
-    try:
-        from importlib.metadata import version
-
-        kns = version("kns-ompl")
-    except Exception:  # pragma: no cover - not installed
-        kns = "unknown"
-    lines = [f"kns-ompl {kns} benchmark {config.name!r} ({config.source}), experiment {name}",
-             f"scenario {scenario.name}: {scenario.description or 'no description'}"
-             + (f" ({scenario.path})" if scenario.path else ""),
-             f"runs seeded from {config.seed}: derive_seed(seed, experiment, planner, run); "
-             f"post-processor seeds derive_seed(run seed, label)",
-             "post-processors, each applied to a copy of every run's raw path:"]
-    lines += [f"  {p.label} = {format_spec(p.name, p.resolved)}" for p in config.postprocessors]
-    return "\n".join(lines) + "\n\n"
+    return int(hashlib.blake2b(text.encode(), digest_size=8).hexdigest()[:15], 16)
 
 
 def plan_experiments(config: BenchmarkConfig) -> list[ExperimentPlan]:
@@ -126,6 +124,7 @@ def plan_experiments(config: BenchmarkConfig) -> list[ExperimentPlan]:
     Builds each scenario's OMPL problem and planners here, once, to read the setup
     description and the planners' settings as OMPL's ``Benchmark`` records them.
     """
+    from ..postprocess import format_spec
     from ._ompl import planner_settings, setup_text
 
     host, cpu = socket.gethostname(), block_text(_cpu_info())
@@ -142,14 +141,40 @@ def plan_experiments(config: BenchmarkConfig) -> list[ExperimentPlan]:
         record = ExperimentRecord(
             name=name, timelimit=config.time_limit, memorylimit=config.memory_limit, runcount=config.runs,
             version=f"OMPL {ompl_version()}", hostname=host, cpuinfo=cpu, date=date, seed=str(config.seed),
-            setup=block_text(_setup_header(config, name, scenario) + setup_text(make_problem(scenario), instances)),
-            properties={"config_hash TEXT": key, "obstacles INTEGER": scenario.obstacle_count,
+            setup=block_text(setup_text(make_problem(scenario), instances)),
+            properties={"config_hash INTEGER": key, "obstacles INTEGER": scenario.obstacle_count,
                         "robot_radius REAL": float(scenario.robot_radius)})
-        tasks = [Task(name, scenario, spec, config.postprocessors, run,
-                      derive_seed(config.seed, name, spec.label, run), config.time_limit, config.memory_limit)
+        pipelines = {(spec.label, post.label): PlannerRecord(
+                         f"geometric_{pipeline_label(spec.label, post.label)}",
+                         {**planners[spec.label].settings, "postprocessor": format_spec(post.name, post.resolved)})
+                     for spec in config.planners for post in config.postprocessors if post.name != "none"}
+        tasks = [Task(name, scenario, spec, config.postprocessors, (run,),
+                      (derive_seed(config.seed, name, spec.label, run),), config.time_limit, config.memory_limit,
+                      config.simplifier)
                  for run in range(config.runs) for spec in config.planners]
-        plans.append(ExperimentPlan(name, key, record, planners, tasks))
+        plans.append(ExperimentPlan(name, key, record, planners, tasks, pipelines))
     return plans
+
+
+def batch_tasks(tasks: list, workers: int = 1, runs_per_task: int = RUNS_PER_TASK) -> list:
+    """Join single-run tasks of the same experiment and planner into tasks of up to ``runs_per_task`` runs.
+
+    Fewer runs per task when ``workers`` would otherwise get fewer than
+    :data:`TASKS_PER_WORKER` tasks each. A run's values do not depend on its task.
+    """
+    size = int(runs_per_task)
+    if workers > 1:
+        size = max(1, min(size, len(tasks) // (TASKS_PER_WORKER * workers)))
+    groups: dict = {}  # in order of first appearance
+    for task in tasks:
+        groups.setdefault((task.experiment, task.planner.label), []).append(task)
+    out = []
+    for group in groups.values():
+        for i in range(0, len(group), size):
+            chunk = group[i:i + size]
+            out.append(dataclasses.replace(chunk[0], runs=tuple(t.runs[0] for t in chunk),
+                                           seeds=tuple(t.seeds[0] for t in chunk)))
+    return out
 
 
 def export_log(db: BenchmarkDB, experiment_id: int, out_dir, planner_order: list[str] | None = None) -> Path:
@@ -160,8 +185,10 @@ def export_log(db: BenchmarkDB, experiment_id: int, out_dir, planner_order: list
     planners = []
     for name in order:
         props, rows = db.planner_runs(experiment_id, ids[name])
+        progress_props, progress = db.planner_progress(experiment_id, ids[name])
         planners.append({"name": name, "settings": parse_settings(db.settings(ids[name])),
-                         "properties": props, "rows": rows})
+                         "properties": props, "rows": rows, "progress_properties": progress_props,
+                         "progress": progress})
     text = format_log(experiment, {"status": db.enum("status")}, planners)
     return write_log(Path(out_dir) / log_name(experiment["name"], experiment_id), text)
 
@@ -218,7 +245,7 @@ def _run_plans(config: BenchmarkConfig, plans: list, out: Path, resume: bool, ex
             if found is not None:
                 plan.record.id = found
                 ids = db.planner_ids(found)
-                for rec in plan.planners.values():  # new runs join the planner rows of the earlier ones
+                for rec in plan.records():  # new runs join the planner rows of the earlier ones
                     rec.id = ids.get(rec.name)
                 names = {rec.name: label for label, rec in plan.planners.items()}
                 plan.done = {(names[n], i) for n, i in db.finished_runs(found) if n in names}
@@ -232,17 +259,21 @@ def _run_plans(config: BenchmarkConfig, plans: list, out: Path, resume: bool, ex
             for plan in plans:
                 if plan.complete and plan.record.id is not None:
                     logs[plan.name] = _log(db, plan, out)
-            pending = [task for plan in plans for task in plan.pending]
-            for task, result in executor.results(pending):
+            pending = batch_tasks([task for plan in plans for task in plan.pending], getattr(executor, "jobs", 1))
+            for task, results in executor.results(pending):
                 plan, planner = by_key[(task.experiment, task.planner.label)]
-                db.add_run(plan.record, planner, result["properties"], result["seconds"])
-                plan.done.add((task.planner.label, task.run))
-                summary.ran += 1
-                for message in result["warnings"]:
-                    if message not in summary.warnings:
-                        bar.write(f"warning: {message}")
-                    summary.warnings[message] = summary.warnings.get(message, 0) + 1
-                bar.update(task.planner.label)
+                for result in results:
+                    entries = [(planner, result["properties"], result["progress"])]
+                    entries += [(plan.pipelines[(task.planner.label, post)], props, [])
+                                for post, props in result["pipelines"].items()]
+                    db.add_runs(plan.record, entries, result["seconds"])
+                    plan.done.add((task.planner.label, result["key"][2]))
+                    summary.ran += 1
+                    for message in result["warnings"]:
+                        if message not in summary.warnings:
+                            bar.write(f"warning: {message}")
+                        summary.warnings[message] = summary.warnings.get(message, 0) + 1
+                    bar.update(task.planner.label)
                 if plan.complete:
                     logs[plan.name] = _log(db, plan, out)
         for plan in plans:
@@ -253,4 +284,4 @@ def _run_plans(config: BenchmarkConfig, plans: list, out: Path, resume: bool, ex
 
 
 def _log(db: BenchmarkDB, plan: ExperimentPlan, out: Path) -> Path:
-    return export_log(db, plan.record.id, out, [rec.name for rec in plan.planners.values()])
+    return export_log(db, plan.record.id, out, [rec.name for rec in plan.records()])

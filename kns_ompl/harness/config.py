@@ -30,12 +30,13 @@ from pathlib import Path
 from .._validate import Reader, load_toml_or_yaml
 from ..errors import ConfigError, KnsError
 from ..scenario import Scenario, load_scenario
-from .properties import BASE_PROPERTIES, column_of, post_prefix, post_property_names
+from .properties import (BASE_PROPERTIES, SIMPLIFIED_PROPERTIES, column_of, pipeline_label, post_prefix,
+                         post_property_names)
 from .runner import DEFAULT_MEMORY_LIMIT, DEFAULT_RUNS, DEFAULT_SEED, DEFAULT_TIME_LIMIT, Request
 
 __all__ = ["BenchmarkConfig", "PlannerSpec", "PostSpec", "load_config", "config_from_dict"]
 
-_TOP_FIELDS = frozenset({"name", "description", "scenarios", "worlds", "planners", "postprocessors", "runs",
+_TOP_FIELDS = frozenset({"name", "description", "scenarios", "worlds", "planners", "postprocessors", "simplifier", "runs",
                          "time_limit", "memory_limit", "seed"})
 _ENTRY_FIELDS = frozenset({"name", "label", "params"})
 _SCENARIO_FIELDS = frozenset({"scenario", "label"})
@@ -116,6 +117,9 @@ class BenchmarkConfig:
         Runs per planner and scenario, time limit [s], memory limit [MB] and the
         seed every run's seed derives from (also as ``runs``, ``time_limit``,
         ``memory_limit``, ``seed``).
+    simplifier : str or None
+        Label of the post-processor whose result fills OMPL's ``simplified solution *``
+        properties (Planner Arena's "include results after simplification"); None: none.
     """
 
     source: str
@@ -125,6 +129,7 @@ class BenchmarkConfig:
     postprocessors: tuple
     request: Request = Request()
     description: str = ""
+    simplifier: str | None = None
 
     runs = property(lambda self: self.request.runs)
     time_limit = property(lambda self: self.request.time_limit)
@@ -169,8 +174,14 @@ def config_from_dict(data: dict, source: str = "<config>", base_dir=".", default
     scenarios = _read_scenarios(r, data, Path(base_dir), seed)
     planners = _read_planners(r, data, scenarios[0][1])
     posts = _read_postprocessors(r, data)
+    _check_pipeline_labels(r, planners, posts)
+    simplifier = r.string(data, "simplifier", default=None) if "simplifier" in data else None
+    labels = [p.label for p in posts if p.name != "none"]
+    if simplifier is not None and simplifier not in labels:
+        raise r.fail("simplifier", f"{simplifier!r} is not a configured post-processor; valid: "
+                                   + (", ".join(labels) or "none (add postprocessors first)"))
     return BenchmarkConfig(source=source, name=name, description=description, scenarios=scenarios,
-                           planners=planners, postprocessors=posts,
+                           planners=planners, postprocessors=posts, simplifier=simplifier,
                            request=Request(time_limit=time_limit, memory_limit=memory_limit, runs=runs, seed=seed))
 
 
@@ -322,7 +333,7 @@ def _read_postprocessors(r: Reader, data: dict) -> tuple:
         specs.append((where, PostSpec(name, dict(params), label, resolved)))
     if not any(s.name == "none" for _, s in specs):
         specs.insert(0, ("postprocessors", PostSpec("none", {}, "none", {})))
-    taken = {_column(p): "a property of every run" for p in BASE_PROPERTIES}
+    taken = {_column(p): "a property of every run" for p in (*BASE_PROPERTIES, *SIMPLIFIED_PROPERTIES)}
     for where, spec in specs:
         for prop in post_property_names(spec.prefix):
             if _column(prop) in taken:
@@ -330,6 +341,17 @@ def _read_postprocessors(r: Reader, data: dict) -> tuple:
                                     f"{taken[_column(prop)]}; give a distinct label")
             taken[_column(prop)] = f"the post-processor labelled {spec.label!r}"
     return tuple(s for _, s in sorted(specs, key=lambda ws: ws[1].name != "none"))
+
+
+def _check_pipeline_labels(r: Reader, planners: tuple, posts: tuple) -> None:
+    """A planner label must not be the name of another planner's post-processed entry (``P+K``)."""
+    taken = {pipeline_label(p.label, k.label): (p.label, k.label) for p in planners for k in posts
+             if k.name != "none"}
+    for i, planner in enumerate(planners):
+        if planner.label in taken:
+            p, k = taken[planner.label]
+            raise r.fail(f"planners[{i}].label", f"{planner.label!r} is the entry of planner {p!r} followed by "
+                                                 f"post-processor {k!r}; give a distinct label")
 
 
 def _column(prop: str) -> str:

@@ -46,7 +46,7 @@ SCHEMA = """CREATE TABLE IF NOT EXISTS experiments
 EXPERIMENT_COLUMNS = ("name", "totaltime", "timelimit", "memorylimit", "runcount", "version", "hostname",
                       "cpuinfo", "date", "seed", "setup")
 _IDENTIFIER = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
-_COLUMN_TYPES = ("REAL", "INTEGER", "BOOLEAN", "ENUM", "TEXT")
+_COLUMN_TYPES = ("REAL", "DOUBLE", "INTEGER", "BOOLEAN", "ENUM", "TEXT")
 
 
 @dataclasses.dataclass
@@ -174,35 +174,57 @@ class BenchmarkDB:
                 have.add(column.lower())
 
     def add_run(self, experiment: ExperimentRecord, planner: PlannerRecord, properties: dict,
-                seconds: float = 0.0) -> int:
+                seconds: float = 0.0, progress: list | None = None) -> int:
         """Commit one run (and its experiment and planner rows if not yet written); returns the run id.
 
         ``properties`` maps ``"name TYPE"`` to a value (None = NULL); ``seconds`` is
-        added to the experiment's total time.
+        added to the experiment's total time; ``progress`` holds the run's progress
+        samples (``[{"time REAL": t, "best cost REAL": c}, ...]``).
         """
-        props = sorted((column_of(name), value) for name, value in properties.items())
+        return self.add_runs(experiment, [(planner, properties, progress or [])], seconds)[0]
+
+    def add_runs(self, experiment: ExperimentRecord, runs: list[tuple], seconds: float = 0.0) -> list[int]:
+        """Commit several runs of one experiment in one transaction; returns their run ids.
+
+        ``runs`` holds ``(PlannerRecord, properties, progress)`` triples (see :meth:`add_run`):
+        a planner's run and the runs of its post-processed entries commit together or not at all.
+        """
         new_experiment = experiment.id is None
-        new_planner = planner.id is None
+        new_planners = [planner for planner, _, _ in runs if planner.id is None]
         try:
             with self._transaction():
                 if new_experiment:
                     experiment.id = self._insert_experiment(experiment)
-                if new_planner:
-                    planner.id = self._planner_id(planner)
-                self._add_columns("runs", [col for col, _ in props])
-                names = ["experimentid", "plannerid"] + [col[0] for col, _ in props]
-                cursor = self.conn.execute(
-                    f"INSERT INTO runs ({','.join(names)}) VALUES ({','.join('?' * len(names))})",
-                    [experiment.id, planner.id] + [value for _, value in props])
+                ids = []
+                for planner, properties, progress in runs:
+                    if planner.id is None:
+                        planner.id = self._planner_id(planner)
+                    ids.append(self._insert_run(experiment.id, planner.id, properties, progress))
                 self.conn.execute("UPDATE experiments SET totaltime = totaltime + ? WHERE id = ?",
                                   (float(seconds), experiment.id))
-                return cursor.lastrowid
+                return ids
         except BaseException:
             if new_experiment:
                 experiment.id = None
-            if new_planner:
+            for planner in new_planners:
                 planner.id = None
             raise
+
+    def _insert_run(self, experiment_id: int, planner_id: int, properties: dict, progress: list) -> int:
+        props = sorted((column_of(name), value) for name, value in properties.items())
+        self._add_columns("runs", [col for col, _ in props])
+        names = ["experimentid", "plannerid"] + [col[0] for col, _ in props]
+        run_id = self.conn.execute(
+            f"INSERT INTO runs ({','.join(names)}) VALUES ({','.join('?' * len(names))})",
+            [experiment_id, planner_id] + [value for _, value in props]).lastrowid
+        for sample in progress:
+            cols = sorted((column_of(name), value) for name, value in sample.items())
+            self._add_columns("progress", [col for col, _ in cols])
+            names = ["runid"] + [col[0] for col, _ in cols]
+            # OMPL's loader skips a sample at an already recorded time too
+            self.conn.execute(f"INSERT OR IGNORE INTO progress ({','.join(names)}) "
+                              f"VALUES ({','.join('?' * len(names))})", [run_id] + [v for _, v in cols])
+        return run_id
 
     def _insert_experiment(self, e: ExperimentRecord) -> int:
         extra = [(column_of(name), value) for name, value in sorted(e.properties.items())]
@@ -286,6 +308,31 @@ class BenchmarkDB:
         names = list(columns.items())
         props = sorted((property_of(*names[i]), i) for i in keep)
         return [p for p, _ in props], [tuple(row[i] for _, i in props) for row in rows]
+
+    def planner_progress(self, experiment_id: int, planner_id: int) -> tuple[list[str], list[list[tuple]]]:
+        """Progress properties and samples of one planner's runs, in :meth:`planner_runs` order.
+
+        Returns the ``"name TYPE"`` progress properties with a value in some sample (sorted, as
+        OMPL lists them) and, per run, its samples (one value per property) in time order.
+        Both are empty when no run of the planner has progress samples.
+        """
+        columns = {c: t for c, t in self._columns("progress").items() if c != "runid"}
+        order = "run_index, id" if "run_index" in self._columns("runs") else "id"
+        run_ids = [r for (r,) in self.conn.execute(
+            f"SELECT id FROM runs WHERE experimentid = ? AND plannerid = ? ORDER BY {order}",
+            (experiment_id, planner_id))]
+        samples = {r: [] for r in run_ids}
+        if run_ids and columns:
+            marks = ",".join("?" * len(run_ids))
+            for row in self.conn.execute(f"SELECT runid, {','.join(columns)} FROM progress WHERE runid IN ({marks}) "
+                                         "ORDER BY runid, time", run_ids):
+                samples[row[0]].append(row[1:])
+        if not any(samples.values()):
+            return [], []
+        names = list(columns.items())
+        keep = sorted((property_of(*names[i]), i) for i in range(len(names))
+                      if any(s[i] is not None for runs in samples.values() for s in runs))
+        return [p for p, _ in keep], [[tuple(s[i] for _, i in keep) for s in samples[r]] for r in run_ids]
 
     def settings(self, planner_id: int) -> str:
         return self.conn.execute("SELECT settings FROM plannerConfigs WHERE id = ?", (planner_id,)).fetchone()[0]

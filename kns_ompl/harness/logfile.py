@@ -2,8 +2,10 @@
 
 :func:`format_log` lays out one experiment in OMPL 2's format (version line,
 experiment properties, host, date, setup and CPU blocks, seed, limits, the
-``status`` enum, then per planner its common properties, property names and
-one ``"; "``-separated line per run); :func:`write_log` writes it atomically.
+``status`` enum, then per planner its common properties, property names, one
+``"; "``-separated line per run and, when the planner reports progress, its
+progress property names and one line per run of ``","``-terminated values and
+``";"``-terminated samples); :func:`write_log` writes it atomically.
 ``ompl.tools.readBenchmarkLog`` parses the result into the same rows the
 harness's database holds.
 """
@@ -13,7 +15,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from .._io import write_text_atomic
-from .properties import format_value
+from .properties import format_number, format_value
 
 __all__ = ["format_log", "write_log", "log_name", "block_text"]
 
@@ -50,7 +52,9 @@ def format_log(experiment: dict, enums: dict[str, list[str]], planners: list[dic
         ``{"status": [descriptions by value]}``.
     planners : list of dict
         ``name``, ``settings`` (``["k = v", ...]``), ``properties`` (``["name TYPE", ...]``)
-        and ``rows`` (one tuple of values per run, in property order).
+        and ``rows`` (one tuple of values per run, in property order); optionally
+        ``progress_properties`` (``["time REAL", "best cost REAL", ...]``) and ``progress``
+        (per run, in row order, its samples: one tuple of values per sample).
     """
     library, _, version = str(experiment["version"]).partition(" ")
     out = [f"{library} version {version}", f"Experiment {experiment['name']}"]
@@ -61,10 +65,10 @@ def format_log(experiment: dict, enums: dict[str, list[str]], planners: list[dic
     text = "\n".join(out) + "\n" + _block(experiment["setup"]) + _block(experiment["cpuinfo"])
     out = [
         f"{experiment['seed']} is the random seed",
-        f"{format_value(float(experiment['timelimit']))} seconds per run",
-        f"{format_value(float(experiment['memorylimit']))} MB per run",
+        f"{format_number(experiment['timelimit'])} seconds per run",
+        f"{format_number(experiment['memorylimit'])} MB per run",
         f"{int(experiment['runcount'])} runs per planner",
-        f"{format_value(float(experiment['totaltime']))} seconds spent to collect the data",
+        f"{format_number(experiment['totaltime'])} seconds spent to collect the data",
         f"{len(enums)} enum type" + ("s" if len(enums) != 1 else ""),
     ]
     out += ["|".join([name, *values]) for name, values in enums.items()]
@@ -77,6 +81,12 @@ def format_log(experiment: dict, enums: dict[str, list[str]], planners: list[dic
         out += planner["properties"]
         out.append(f"{len(planner['rows'])} runs")
         out += ["".join(format_value(v) + "; " for v in row) for row in planner["rows"]]
+        if planner.get("progress_properties"):
+            out.append(f"{len(planner['progress_properties'])} progress properties for each run")
+            out += planner["progress_properties"]
+            out.append(f"{len(planner['progress'])} runs")
+            out += ["".join("".join(format_value(v) + "," for v in sample) + ";" for sample in run)
+                    for run in planner["progress"]]
         out.append(".")
     return text + "\n".join(out) + "\n"
 

@@ -15,10 +15,15 @@ import re
 
 __all__ = [
     "BASE_PROPERTIES", "POST_MEASURES", "post_property_names", "post_prefix", "column_of", "property_of",
-    "format_value", "TYPES",
+    "format_value", "format_number", "parse_value", "TYPES", "PIPELINE_PROPERTIES", "SIMPLIFIED_PROPERTIES",
+    "pipeline_label", "PIPELINE_SEPARATOR",
 ]
 
-TYPES = ("REAL", "INTEGER", "BOOLEAN", "ENUM")
+#: Type words of run properties. OMPL's planners also report ``DOUBLE`` (BIT*'s ``best cost DOUBLE``).
+TYPES = ("REAL", "DOUBLE", "INTEGER", "BOOLEAN", "ENUM")
+
+#: Joins a planner label and a post-processor label into the name of a planner entry (``RRTConnect+kns``).
+PIPELINE_SEPARATOR = "+"
 
 #: Properties of every run: name -> meaning. All but the last three are OMPL ``Benchmark``'s
 #: own, computed the same way (``docs/benchmark.md`` says where the harness differs).
@@ -43,6 +48,20 @@ BASE_PROPERTIES = {
     "seed INTEGER": "OMPL seed of this run",
 }
 
+#: OMPL's properties of a post-processed path, on the planner entry ``P+K`` (``time`` = planning + K's time).
+PIPELINE_PROPERTIES = (
+    "time REAL", "status ENUM", "solved BOOLEAN", "approximate solution BOOLEAN", "solution length REAL",
+    "solution smoothness REAL", "solution clearance REAL", "solution segments INTEGER",
+    "correct solution BOOLEAN", "run index INTEGER", "seed INTEGER",
+)
+
+#: What OMPL's Benchmark writes when it simplifies each solution; here from the configured ``simplifier``.
+SIMPLIFIED_PROPERTIES = (
+    "simplification time REAL", "simplified solution length REAL", "simplified solution smoothness REAL",
+    "simplified solution clearance REAL", "simplified solution segments INTEGER",
+    "simplified correct solution BOOLEAN",
+)
+
 #: Per post-processor: (property suffix, type, key of ``evaluate()``; None = its time [s]).
 POST_MEASURES = (
     ("time", "REAL", None),
@@ -65,6 +84,11 @@ def post_prefix(label: str) -> str:
     return " ".join(re.split(r"[-_ ]+", label.strip().lower()))
 
 
+def pipeline_label(planner: str, post: str) -> str:
+    """Label of the planner entry of planner ``planner`` followed by post-processor ``post``: ``"RRTConnect+kns"``."""
+    return f"{planner}{PIPELINE_SEPARATOR}{post}"
+
+
 def post_property_names(prefix: str) -> list[str]:
     """Run properties of one post-processor: ``"kns safe"`` -> ``["kns safe time REAL", ...]``."""
     return [f"{prefix} {suffix} {kind}" for suffix, kind, _ in POST_MEASURES]
@@ -79,6 +103,25 @@ def column_of(prop: str) -> tuple[str, str]:
 def property_of(column: str, kind: str) -> str:
     """Inverse of :func:`column_of`: ``("kns_safe_length", "REAL")`` -> ``"kns safe length REAL"``."""
     return f"{column.replace('_', ' ')} {kind}"
+
+
+def parse_value(prop: str, text: str):
+    """A value of ``ompl.tools.Benchmark``'s run properties (text) as stored: int, float or None.
+
+    ``BOOLEAN``, ``INTEGER`` and ``ENUM`` give int, ``REAL`` and ``DOUBLE`` float; an empty,
+    ``nan`` or ``inf`` text gives None (as ``readBenchmarkLog`` stores it).
+    """
+    text = text.strip()
+    if text.lower() in ("", "nan", "-nan", "inf", "-inf"):
+        return None
+    value = float(text)
+    return value if prop.split()[-1] in ("REAL", "DOUBLE") else int(value)
+
+
+def format_number(value) -> str:
+    """A limit or duration as OMPL's log writes a double: ``1024`` for 1024.0, else the shortest exact text."""
+    value = float(value)
+    return str(int(value)) if value.is_integer() else repr(value)
 
 
 def format_value(value) -> str:

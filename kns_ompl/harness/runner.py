@@ -1,17 +1,18 @@
-"""Runs of the benchmark: picklable tasks, one paired run per task, and where the runs execute.
+"""Runs of the benchmark: picklable tasks (some runs of one planner), paired runs, and where they execute.
 
-Paired design: :func:`run_task` plans once, then applies every configured
-post-processor to a copy of that raw path, timing each and measuring each
-result with :func:`kns_ompl.postprocess.evaluate.evaluate`. It builds its own
-OMPL objects from the plain :class:`Task` record (OMPL objects do not pickle),
-so a task runs the same in this process, in a worker process or on another
-machine.
+Paired design: :func:`run_task` plans each of its runs once through
+``ompl.tools.Benchmark`` (one call per task, so OMPL's per-call set-up is paid
+once for several runs), then applies every configured post-processor to a
+copy of each raw path, timing each and measuring each result with
+:func:`kns_ompl.postprocess.evaluate.evaluate`. It builds its own OMPL objects
+from the plain :class:`Task` record (OMPL objects do not pickle), so a task
+runs the same in this process, in a worker process or on another machine.
 
 Executor seam: an executor turns an iterable of tasks into an iterator of
 ``(task, result)`` pairs in the order they finish, through one method,
 ``results(tasks)``, and is a context manager (``close()`` stops its workers).
-It owns failures of its workers: a task whose worker died is retried once and
-then reported as :func:`crashed_run`. :class:`LocalExecutor` runs the tasks
+It owns failures of its workers: a task whose worker died is retried once (run
+by run, :meth:`Task.split`) and then reported as :func:`crashed_run`. :class:`LocalExecutor` runs the tasks
 in this process (``jobs=1``) or in a pool of ``jobs`` processes;
 :class:`~kns_ompl.harness.executors.DaskExecutor` on a Dask cluster. Other
 executors only need the same two methods.
@@ -34,10 +35,11 @@ from typing import TYPE_CHECKING, Iterable, Iterator
 
 import numpy as np
 
-from ..ompl_adapter import OmplProblem, make_problem, seed_ompl
+from ..ompl_adapter import OmplProblem, make_problem, mean_state_clearance, seed_ompl
 from ..planners import make_planner
 from ..scenario import Scenario
-from .properties import POST_MEASURES, post_property_names
+from ._ompl import CRASH
+from .properties import PIPELINE_PROPERTIES, POST_MEASURES, SIMPLIFIED_PROPERTIES, post_property_names
 
 if TYPE_CHECKING:
     from .config import PlannerSpec
@@ -81,7 +83,7 @@ class Request:
 
 @dataclasses.dataclass(frozen=True)
 class Task:
-    """One run: plain data, picklable, self-contained (the scenario travels with it).
+    """Runs of one planner in one experiment: plain data, picklable, self-contained.
 
     Attributes
     ----------
@@ -90,27 +92,39 @@ class Task:
     scenario : Scenario
     planner : PlannerSpec
     postprocessors : tuple of PostSpec
-    run : int
-        Run index within (experiment, planner), from 0.
-    seed : int
-        OMPL seed of this run, from :func:`derive_seed`.
+    runs : tuple of int
+        Run indices within (experiment, planner), from 0.
+    seeds : tuple of int
+        OMPL seed of each run, from :func:`derive_seed`.
     time_limit : float [s]
     memory_limit : float [MB]
+    simplifier : str or None
+        Label of the post-processor whose result fills OMPL's ``simplified solution *``
+        properties; None: none.
     """
 
     experiment: str
     scenario: Scenario
     planner: PlannerSpec
     postprocessors: tuple
-    run: int
-    seed: int
+    runs: tuple
+    seeds: tuple
     time_limit: float = DEFAULT_TIME_LIMIT
     memory_limit: float = DEFAULT_MEMORY_LIMIT
+    simplifier: str | None = None
 
     @property
-    def key(self) -> tuple[str, str, int]:
-        """``(experiment, planner label, run)``: unique within a benchmark."""
-        return self.experiment, self.planner.label, self.run
+    def key(self) -> tuple:
+        """``(experiment, planner label, run indices)``: unique within a benchmark."""
+        return self.experiment, self.planner.label, self.runs
+
+    def run_key(self, i: int) -> tuple[str, str, int]:
+        """``(experiment, planner label, run index)`` of the task's ``i``-th run."""
+        return self.experiment, self.planner.label, self.runs[i]
+
+    def split(self) -> list["Task"]:
+        """One task per run (same seeds, so the same values)."""
+        return [dataclasses.replace(self, runs=(r,), seeds=(s,)) for r, s in zip(self.runs, self.seeds)]
 
 
 def derive_seed(*parts) -> int:
@@ -144,67 +158,142 @@ def _clean(value):
     return value if math.isfinite(value) else None
 
 
-def run_task(task: Task) -> dict:
-    """Plan once, post-process the raw path with every configured post-processor, measure everything.
+def _post_process(task: Task, problem: OmplProblem, checker, seed: int, raw) -> dict:
+    """Every post-processor of ``task`` on a copy of ``raw``: ``{label: (seconds, path, measures) or error text}``."""
+    from .. import postprocess
+    from ..postprocess.evaluate import evaluate
 
-    OMPL is seeded with ``task.seed`` before anything is built, and each
-    post-processor with ``derive_seed(task.seed, label)`` before it runs, so
-    the same task gives the same values (timings and memory aside) in any
-    process and any order, as long as the planner stops on its own rather
-    than at the time limit.
+    out = {}
+    for spec in task.postprocessors:
+        seed_ompl(derive_seed(seed, spec.label))
+        try:
+            t0 = time.perf_counter()
+            path = postprocess.apply(spec.name, raw, checker, **spec.params)
+            elapsed = time.perf_counter() - t0
+            out[spec.label] = (elapsed, path, evaluate(path, problem.world))
+        except Exception as exc:  # a failing post-processor leaves its properties empty
+            out[spec.label] = f"post-processor {spec.label}: {type(exc).__name__}: {exc}"
+    return out
+
+
+def _pipeline_properties(raw: dict, outcome, problem: OmplProblem) -> dict:
+    """OMPL's properties of the planner entry ``P+K`` for one run: K's path, ``time`` = planning + K's time."""
+    from ..ompl_adapter import array_to_path
+
+    props = dict.fromkeys(PIPELINE_PROPERTIES)
+    props.update({k: raw.get(k) for k in ("status ENUM", "solved BOOLEAN", "approximate solution BOOLEAN",
+                                          "run index INTEGER", "seed INTEGER")})
+    if isinstance(outcome, str):  # the post-processor raised: this pipeline crashed
+        props.update({"status ENUM": CRASH, "solved BOOLEAN": 0})
+    elif outcome is not None:
+        seconds, path, measures = outcome
+        props.update({
+            "time REAL": (raw.get("time REAL") or 0.0) + seconds,
+            "solution length REAL": measures["length"],
+            "solution smoothness REAL": array_to_path(problem.si, path).smoothness(),
+            "solution clearance REAL": mean_state_clearance(problem.world, path),
+            "solution segments INTEGER": len(path) - 1,
+            "correct solution BOOLEAN": measures["valid"],
+        })
+    if outcome is None:
+        props["time REAL"] = raw.get("time REAL")
+    return props
+
+
+def _simplified_properties(outcome, problem: OmplProblem) -> dict:
+    """OMPL's ``simplified solution *`` family from the simplifier's outcome (empty values without one)."""
+    props = dict.fromkeys(SIMPLIFIED_PROPERTIES)
+    if outcome is not None and not isinstance(outcome, str):
+        seconds, path, measures = outcome
+        pipeline = _pipeline_properties({}, outcome, problem)
+        props.update({"simplification time REAL": seconds,
+                      **{f"simplified {name}": pipeline[name] for name in (
+                          "solution length REAL", "solution smoothness REAL", "solution clearance REAL",
+                          "solution segments INTEGER")},
+                      "simplified correct solution BOOLEAN": measures["valid"]})
+    return props
+
+
+def run_task(task: Task) -> list[dict]:
+    """Plan each run of ``task`` through ``ompl.tools.Benchmark``, post-process every raw path, measure all.
+
+    OMPL is seeded with a run's seed before its planner is built and again before it
+    plans, and each post-processor with ``derive_seed(seed, label)`` before it runs, so
+    a run gives the same values (timings and memory aside) in any process, any order and
+    any task, as long as its planner stops on its own rather than at the time limit.
 
     Returns
     -------
-    dict
-        ``key`` (:attr:`Task.key`), ``properties`` (``{"name TYPE": value}``:
-        :data:`BASE_PROPERTIES` and, per post-processor, :func:`post_property_names`;
-        booleans as 0/1, missing or non-finite values as None), ``warnings``
-        (one line per planner or post-processor that raised) and ``seconds``
-        (wall-clock time of the whole run [s]).
+    list of dict, one per run
+        ``key`` (:meth:`Task.run_key`), ``properties`` (``{"name TYPE": value}``: OMPL's
+        run properties, planner-specific ones included, and per post-processor
+        :func:`post_property_names`; booleans as 0/1, missing or non-finite values as
+        None), ``progress`` (OMPL's progress samples), ``pipelines`` (``{post label:
+        properties of the planner entry P+K}``), ``warnings`` (one line per planner or
+        post-processor that raised) and ``seconds`` (wall-clock time of the run [s]).
     """
-    from .. import postprocess
-    from ..postprocess.evaluate import evaluate
-    from ._ompl import plan_run
+    from ..postprocess import PathChecker
+    from ._ompl import benchmark_runs
 
     t_start = time.perf_counter()
-    seed_ompl(task.seed)
+    seed_ompl(task.seeds[0])
     problem = make_problem(task.scenario)
-    planner = build_planner(problem, task.planner)
-    props, raw, error = plan_run(problem, planner, task.time_limit, task.memory_limit)
-    warnings = [error] if error else []
-    props["run index INTEGER"] = task.run
-    props["seed INTEGER"] = task.seed
-    checker = postprocess.PathChecker.from_problem(problem)
-    for spec in task.postprocessors:
-        names = post_property_names(spec.prefix)
-        values = dict.fromkeys(names)
-        if raw is not None:
-            seed_ompl(derive_seed(task.seed, spec.label))
-            try:
-                t0 = time.perf_counter()
-                out = postprocess.apply(spec.name, raw, checker, **spec.params)
-                elapsed = time.perf_counter() - t0
-                measures = evaluate(out, problem.world)
-            except Exception as exc:  # a failing post-processor leaves its properties empty
-                warnings.append(f"post-processor {spec.label}: {type(exc).__name__}: {exc}")
-            else:
-                for name, (_, _, key) in zip(names, POST_MEASURES):
-                    values[name] = elapsed if key is None else measures[key]
-        props.update(values)
-    return {
-        "key": task.key,
-        "properties": {k: _clean(v) for k, v in sorted(props.items())},
-        "warnings": warnings,
-        "seconds": time.perf_counter() - t_start,
-    }
+    checker = PathChecker.from_problem(problem)
+    planners = []
+    for seed in task.seeds:
+        seed_ompl(seed)
+        planners.append(build_planner(problem, task.planner))
+
+    def after_run(i: int, raw):
+        return None if raw is None else _post_process(task, problem, checker, task.seeds[i], raw)
+
+    planned = benchmark_runs(problem, planners, list(task.seeds), task.time_limit, task.memory_limit, after_run)
+    overhead = (time.perf_counter() - t_start - sum(p.seconds for p in planned)) / len(planned)
+    results = []
+    for i, run in enumerate(planned):
+        props = run.properties
+        props["run index INTEGER"] = task.runs[i]
+        props["seed INTEGER"] = task.seeds[i]
+        outcomes = run.after or {}
+        warnings = [run.error] if run.error else []
+        warnings += [o for o in outcomes.values() if isinstance(o, str)]
+        for spec in task.postprocessors:
+            names = post_property_names(spec.prefix)
+            outcome = outcomes.get(spec.label)
+            values = dict.fromkeys(names)
+            if outcome is not None and not isinstance(outcome, str):
+                seconds, _, measures = outcome
+                values.update({name: seconds if key is None else measures[key]
+                               for name, (_, _, key) in zip(names, POST_MEASURES)})
+            props.update(values)
+        if task.simplifier is not None:
+            props.update(_simplified_properties(outcomes.get(task.simplifier), problem))
+        pipelines = {spec.label: _clean_all(_pipeline_properties(props, outcomes.get(spec.label), problem))
+                     for spec in task.postprocessors if spec.name != "none"}
+        results.append({
+            "key": task.run_key(i),
+            "properties": _clean_all(props),
+            "progress": [_clean_all(sample) for sample in run.progress],
+            "pipelines": pipelines,
+            "warnings": warnings,
+            "seconds": run.seconds + overhead,
+        })
+    return results
 
 
-def crashed_run(task: Task, reason: str) -> dict:
-    """The result recorded for a task whose worker died: OMPL's ``Crash`` status, nothing measured."""
-    from ._ompl import CRASH
+def _clean_all(props: dict) -> dict:
+    return {k: _clean(v) for k, v in sorted(props.items())}
 
-    props = {"status ENUM": CRASH, "solved BOOLEAN": 0, "run index INTEGER": task.run, "seed INTEGER": task.seed}
-    return {"key": task.key, "properties": props, "warnings": [f"run {task.key}: {reason}"], "seconds": 0.0}
+
+def crashed_run(task: Task, reason: str) -> list[dict]:
+    """The results recorded for a task whose worker died: OMPL's ``Crash`` status, nothing measured."""
+    out = []
+    for i, (run, seed) in enumerate(zip(task.runs, task.seeds)):
+        props = {"status ENUM": CRASH, "solved BOOLEAN": 0, "run index INTEGER": run, "seed INTEGER": seed}
+        pipelines = {spec.label: dict(props) for spec in task.postprocessors if spec.name != "none"}
+        out.append({"key": task.run_key(i), "properties": props, "progress": [], "pipelines": pipelines,
+                    "warnings": [f"run {task.run_key(i)}: {reason}"], "seconds": 0.0})
+    return out
 
 
 # --------------------------------------------------------------------------------------
@@ -295,7 +384,7 @@ class LocalExecutor:
                 self._pool.submit(_ready)
 
     def results(self, tasks: Iterable[Task]) -> Iterator[tuple[Task, dict]]:
-        """Run ``tasks``; yields ``(task, result of run_task)`` as each finishes."""
+        """Run ``tasks``; yields ``(task, run_task(task))`` (a list, one result per run) as each finishes."""
         if self.jobs == 1:
             return self._serial(tasks)
         return self._parallel(tasks)
@@ -371,9 +460,10 @@ class LocalExecutor:
             inflight.clear()
             self._stop_pool(self._pool)
             self._pool = self._new_pool()
-            for task in suspects:
-                attempts[task.key] = attempts.get(task.key, 0) + 1
-                if attempts[task.key] >= 2:
-                    yield task, crashed_run(task, "the worker process died (twice)")
-                else:
-                    retry.append(task)
+            for suspect in suspects:
+                for task in suspect.split():  # each run alone, so a second death is that run's
+                    attempts[task.key] = attempts.get(task.key, 0) + 1
+                    if attempts[task.key] >= 2:
+                        yield task, crashed_run(task, "the worker process died (twice)")
+                    else:
+                        retry.append(task)

@@ -27,17 +27,25 @@ def small(tmp_path_factory):
 def test_runs_end_to_end(small):
     _, out, cwd, stdout = small
     rows = run_rows(out / "benchmark.db")
-    assert len(rows) == 2 * 3 * 3
+    raw = {k: v for k, v in rows.items() if "+" not in k[1]}
+    assert len(raw) == 2 * 3 * 3 and len(rows) == 2 * 3 * 3 * 3  # each planner, then +kns and +ompl-shortcut
     planners = {"geometric_GridAPF", "geometric_RRTConnect", "geometric_KPIECE1_r8"}
-    assert {k[1] for k in rows} == planners and {k[0] for k in rows} == {"SE01", "SE05"}
+    assert {k[1] for k in raw} == planners and {k[0] for k in rows} == {"SE01", "SE05"}
+    assert {k[1] for k in rows} == planners | {f"{p}+{k}" for p in planners for k in ("kns", "ompl-shortcut")}
     expected = {column_of(p)[0] for p in BASE_PROPERTIES}
     for prefix in ("none", "kns", "ompl shortcut"):
         expected |= {column_of(p)[0] for p in post_property_names(prefix)}
-    assert set(columns(out / "benchmark.db", "runs")) == expected | {"id", "experimentid", "plannerid"}
-    for key, row in rows.items():
+    have = set(columns(out / "benchmark.db", "runs"))
+    assert expected | {"id", "experimentid", "plannerid"} <= have
+    assert have - expected == {"id", "experimentid", "plannerid", "approx_goal_distance"}  # OMPL's own
+    for key, row in raw.items():
         assert row["solved"] == 1 and row["status"] == 6, key  # Exact solution
         assert row["none_length"] == pytest.approx(row["solution_length"])
         assert row["kns_length"] <= row["none_length"] + 1e-9 and row["ompl_shortcut_valid"] == 1
+        kns = rows[(key[0], key[1] + "+kns", key[2])]  # paired run by run
+        assert kns["seed"] == row["seed"] and kns["solution_length"] == row["kns_length"]
+        assert kns["time"] == pytest.approx(row["time"] + row["kns_time"])
+        assert kns["solution_segments"] == row["kns_waypoints"] - 1 and kns["correct_solution"] == row["kns_valid"]
     apf = rows[("SE01", "geometric_GridAPF", 0)]
     assert round(apf["none_length"], 2) == 40.82 and apf["none_waypoints"] == 64
     assert sorted(p.name for p in out.iterdir()) == ["SE01-1.log", "SE05-2.log", "benchmark.console", "benchmark.db"]
@@ -71,7 +79,9 @@ def test_planner_arena_loads_the_database(small):
     _, out, _, _ = small
     data = load_database(out / "benchmark.db")
     assert data["problem_names"] == ["SE01", "SE05"]
-    assert set(data["runs"]["planner"].unique().to_list()) == {"GridAPF", "RRTConnect", "KPIECE1_r8"}
+    planners = {"GridAPF", "RRTConnect", "KPIECE1_r8"}
+    assert set(data["runs"]["planner"].unique().to_list()) == planners | {f"{p}+{k}" for p in planners
+                                                                          for k in ("kns", "ompl-shortcut")}
     attributes = set(data["attributes"])
     assert {"time", "solution length", "status", "kns length", "ompl shortcut valid", "none safety score"} <= attributes
     assert {"config hash", "obstacles", "robot radius"} <= set(data["parameters"])
@@ -136,7 +146,7 @@ def test_database_writer_commits_a_run_whole_or_not_at_all(tmp_path):
     from kns_ompl.harness.db import BenchmarkDB, ExperimentRecord, PlannerRecord
 
     exp = ExperimentRecord("E", 1.0, 10.0, 2, "OMPL 2.0.1", "host", "", "2026-01-01 00:00:00", "1", "",
-                           {"config_hash TEXT": "cfg-0"})
+                           {"config_hash INTEGER": 7})
     planner = PlannerRecord("geometric_X", {"range": "1"})
     db_path = tmp_path / "b.db"
     with BenchmarkDB(db_path) as db:
@@ -146,6 +156,6 @@ def test_database_writer_commits_a_run_whole_or_not_at_all(tmp_path):
         db.add_run(exp, planner, {"run index INTEGER": 0, "time REAL": 0.5}, seconds=2.0)
         db.add_run(exp, planner, {"run index INTEGER": 1, "time REAL": 0.25}, seconds=1.0)
     assert "new_column" not in columns(db_path, "runs") and "config_hash" in columns(db_path, "experiments")
-    assert table(db_path, "SELECT id, name, totaltime, config_hash FROM experiments") == [(1, "E", 3.0, "cfg-0")]
+    assert table(db_path, "SELECT id, name, totaltime, config_hash FROM experiments") == [(1, "E", 3.0, 7)]
     assert table(db_path, "SELECT experimentid, plannerid, run_index, time FROM runs") == [(1, 1, 0, 0.5), (1, 1, 1, 0.25)]
     assert table(db_path, "PRAGMA journal_mode") == [("delete",)]
