@@ -186,7 +186,7 @@ def benchmark_runs(problem: OmplProblem, planners: list, seeds: list[int], time_
         memory = props.get("memory REAL")
         props["memory limit reached BOOLEAN"] = memory is not None and memory - start_mb > memory_limit
         samples = entry.runsProgressData[0] if len(entry.runsProgressData) else []
-        progress = [{name: parse_value(name, text) for name, text in sample.to_dict().items()}
+        progress = [{name: parse_value(name, text) for name, text in dict(sample).items()}
                     for sample in samples]
         runs.append(PlannedRun(props, progress, record["path"], record["after"], record["seconds"],
                                record["error"]))

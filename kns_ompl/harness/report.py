@@ -16,8 +16,9 @@ import numpy as np
 
 from .db import BenchmarkDB
 from .logfile import log_name
+from .properties import PIPELINE_SEPARATOR
 
-__all__ = ["summarize", "format_table", "plot_report", "MEASURES"]
+__all__ = ["summarize", "format_table", "plot_report", "write_html", "MEASURES", "ATTRIBUTES"]
 
 #: Summarised per post-processor: column suffix -> (label, unit).
 MEASURES = {
@@ -27,6 +28,16 @@ MEASURES = {
     "collision_risk": ("collision risk", ""), "safety_score": ("safety score", ""),
 }
 _REQUIRED = ("length", "time", "waypoints", "valid")
+
+
+def _is_pipeline(experiment_id, name: str, entries: set) -> bool:
+    """``name`` is ``P+K`` for a planner entry ``P`` of the same experiment."""
+    head, sep, _ = name.rpartition(PIPELINE_SEPARATOR)
+    while sep:
+        if (experiment_id, head) in entries:
+            return True
+        head, sep, _ = head.rpartition(PIPELINE_SEPARATOR)
+    return False
 
 
 def _stats(values) -> dict:
@@ -86,6 +97,9 @@ def summarize(db_path) -> list[dict]:
     groups: dict = {}
     for row in rows:
         groups.setdefault((row[0], row[1], row[2]), []).append(row)
+    entries = {(e, p) for e, _, p in groups}
+    # a post-processed entry P+K repeats P's <k> columns: its rows are summarised on P's
+    groups = {k: v for k, v in groups.items() if not _is_pipeline(k[0], k[2], entries)}
     out = []
     for (exp_id, exp, planner), runs in groups.items():
         col = lambda name: [r[index[name]] for r in runs] if name in index else []  # noqa: E731
@@ -109,10 +123,15 @@ def _num(value, scale: float = 1.0, digits: int = 2) -> str:
 
 def format_table(rows: list[dict]) -> str:
     """The summary as text: per row the length and post-processing time (mean, median, IQR) and the other
-    measures' means; planning time (median) and solved share on each planner's first row."""
-    head = (f"{'experiment':<12} {'planner':<14} {'post':<14} {'runs':>4} {'solved':>6} {'plan ms':>8} | "
-            f"{'length m':>8} {'median':>7} {'IQR':>6} | {'time ms':>8} {'median':>8} {'IQR':>8} | "
-            f"{'wpts':>5} {'valid':>5} {'clear m':>7} {'turns':>5} {'curv':>6} {'jerk':>7} {'risk':>5} {'safety':>6}")
+    measures' means; planning time (median) and solved share on each planner's first row. Names are
+    never cut: the first three columns are as wide as their longest entry."""
+    w_exp = max([len("experiment")] + [len(r["experiment"]) for r in rows])
+    w_planner = max([len("planner")] + [len(r["planner"]) for r in rows])
+    w_post = max([len("post")] + [len(r["post"]) for r in rows])
+    head = (f"{'experiment':<{w_exp}} {'planner':<{w_planner}} {'post':<{w_post}} {'runs':>4} {'solved':>6} "
+            f"{'plan ms':>8} | {'length m':>8} {'median':>7} {'IQR':>6} | {'time ms':>8} {'median':>8} "
+            f"{'IQR':>8} | {'wpts':>5} {'valid':>5} {'clear m':>7} {'turns':>5} {'curv':>6} {'jerk':>7} "
+            f"{'risk':>5} {'safety':>6}")
     lines = [head, "-" * len(head)]
     previous = None
     for r in rows:
@@ -124,8 +143,8 @@ def format_table(rows: list[dict]) -> str:
         plan = _num(r["plan_time"]["median"], 1e3, 1) if first else ""
         valid = get("valid")
         lines.append(
-            f"{r['experiment'][:12]:<12} {r['planner'][:14]:<14} {r['post'][:14]:<14} {r['runs']:>4} {solved:>6} "
-            f"{plan:>8} | {_num(get('length')):>8} {_num(get('length', 'median')):>7} "
+            f"{r['experiment']:<{w_exp}} {r['planner']:<{w_planner}} {r['post']:<{w_post}} {r['runs']:>4} "
+            f"{solved:>6} {plan:>8} | {_num(get('length')):>8} {_num(get('length', 'median')):>7} "
             f"{_num(get('length', 'iqr')):>6} | {_num(get('time'), 1e3, 3):>8} "
             f"{_num(get('time', 'median'), 1e3, 3):>8} {_num(get('time', 'iqr'), 1e3, 3):>8} | "
             f"{_num(get('waypoints', 'median'), digits=0):>5} "
@@ -145,56 +164,114 @@ def _palette(n: int) -> list:
     return [ordered[i % len(ordered)] for i in range(n)]
 
 
+#: Box plots of :func:`plot_report`, one per attribute: (column, axis label, log scale).
+ATTRIBUTES = (
+    ("solution_length", "solution length [m]", False),
+    ("time", "time [s] (planning + post-processing)", True),
+    ("solution_clearance", "solution clearance [m] (mean over states)", False),
+    ("solution_segments", "solution segments", False),
+)
+
+
+def _entry_post(name: str, entries: list[str]) -> str:
+    """The post-processor label of entry ``P+K`` (``"none"`` for a planner's own entry)."""
+    for other in sorted(entries, key=len, reverse=True):
+        if other != name and name.startswith(other + PIPELINE_SEPARATOR):
+            return name[len(other) + 1:]
+    return "none"
+
+
 def plot_report(db_path, out_dir) -> list[Path]:
-    """Box plots per experiment, as Planner Arena draws them: path length and time per planner and
-    post-processor (planning time as the first, grey box of each planner's time group). One PNG per
-    experiment, named like its log (``SE01-3.png``); returns the files written."""
+    """Box plots per experiment, as Planner Arena draws them: one panel per attribute of :data:`ATTRIBUTES`,
+    the planner entries (each planner, then its post-processed entries ``P+K``) as categories, coloured
+    by post-processor. One PNG per experiment, named like its log (``SE01-3.png``); returns the files written."""
     from ..plots import new_figure, save_figure
 
     columns, rows = _load(db_path)
     index = {c: i for i, c in enumerate(columns)}
-    prefixes = _prefixes(columns)
-    colors = dict(zip(prefixes, _palette(len(prefixes))))
-    # (label, column, colour) of the boxes in each planner's group, per panel
-    if prefixes:
-        length_series = [(p.replace("_", "-"), f"{p}_length", colors[p]) for p in prefixes]
-        time_series = [("planning", "time", "0.6")] + [(p.replace("_", "-"), f"{p}_time", colors[p])
-                                                       for p in prefixes]
-    else:  # a database of OMPL's own benchmark
-        length_series, time_series = [("solution", "solution_length", "C0")], [("planning", "time", "0.6")]
+    attributes = [a for a in ATTRIBUTES if a[0] in index]
     experiments: dict = {}
     for row in rows:
-        planner = row[2].replace("geometric_", "", 1)
-        experiments.setdefault((row[0], row[1]), {}).setdefault(planner, []).append(row)
+        name = row[2].replace("geometric_", "", 1)
+        experiments.setdefault((row[0], row[1]), {}).setdefault(name, []).append(row)
     written = []
-    for (exp_id, exp), planners in experiments.items():
-        fig, axes = new_figure(2, 1)
-        fig.set_size_inches(max(6.0, 0.4 * len(planners) * (len(time_series) + 1) + 2.0), 9.0)
-        for ax, series, ylabel in ((axes[0, 0], length_series, "path length [m]"),
-                                   (axes[1, 0], time_series, "time [s]")):
-            data, positions, box_colors, ticks = [], [], [], []
-            for g, (planner, runs) in enumerate(planners.items()):
-                start = g * (len(series) + 1)
-                for j, (label, column, color) in enumerate(series):
-                    values = [r[index[column]] for r in runs if column in index and r[index[column]] is not None]
-                    if values:
-                        data.append(values)
-                        positions.append(start + j)
-                        box_colors.append(color)
-                        ticks.append((start + j, label))
-                ax.text(start + (len(series) - 1) / 2, 1.01, planner, transform=ax.get_xaxis_transform(),
-                        ha="center", va="bottom", fontsize=9, fontweight="bold")
-            if data:
-                parts = ax.boxplot(data, positions=positions, widths=0.7, patch_artist=True,
+    for (exp_id, exp), entries in experiments.items():
+        names = list(entries)
+        posts = list(dict.fromkeys(_entry_post(n, names) for n in names))
+        colors = dict(zip(posts, ["0.75"] + _palette(len(posts) - 1)))
+        width = max(7.0, 0.42 * len(names) + 2.5)
+        fig, axes = new_figure(len(attributes), 1)
+        fig.set_size_inches(width, 2.9 * len(attributes) + 1.6)
+        for ax, (column, label, log) in zip(axes[:, 0], attributes):
+            data = [[r[index[column]] for r in entries[n] if r[index[column]] is not None] for n in names]
+            keep = [i for i, d in enumerate(data) if d]
+            if keep:
+                parts = ax.boxplot([data[i] for i in keep], positions=keep, widths=0.6, patch_artist=True,
                                    medianprops={"color": "black", "linewidth": 1.5}, flierprops={"markersize": 3})
-                for patch, color in zip(parts["boxes"], box_colors):
-                    patch.set_facecolor(color)
-            ax.set_xticks([t for t, _ in ticks], [label for _, label in ticks], rotation=45, ha="right",
-                          fontsize=8)
-            ax.set_xlim(-1, max(positions, default=0) + 1)
-            ax.set_ylabel(ylabel)
+                for patch, i in zip(parts["boxes"], keep):
+                    patch.set_facecolor(colors[_entry_post(names[i], names)])
+            ax.set_xticks(range(len(names)), names if ax is axes[-1, 0] else [""] * len(names),
+                          rotation=40, ha="right", fontsize=9)
+            ax.set_xlim(-0.7, len(names) - 0.3)
+            ax.set_ylabel(label, fontsize=9)
+            if log and keep:
+                ax.set_yscale("log")
             ax.grid(True, axis="y", lw=0.3, alpha=0.6)
-        axes[1, 0].set_yscale("log")
-        fig.suptitle(f"{exp}: path length and time (planning, then each post-processor) per planner")
+        handles = [_legend_patch(colors[p]) for p in posts]
+        fig.legend(handles, posts, loc="outside lower center", ncols=min(len(posts), 6), fontsize=9,
+                   title="post-processor", title_fontsize=9)
+        fig.suptitle(f"{exp}: each planner, then each planner + post-processor")
         written.append(save_figure(fig, Path(out_dir) / log_name(exp, exp_id).replace(".log", ".png")))
     return written
+
+
+def _legend_patch(color):
+    from matplotlib.patches import Patch
+
+    return Patch(facecolor=color, edgecolor="black")
+
+
+def write_html(db_path, out_dir, rows: list[dict] | None = None, pngs: list | None = None) -> Path:
+    """``out_dir/report.html``: per experiment its summary table and box plots (embedded), no Planner Arena needed.
+
+    ``rows`` (:func:`summarize`) and ``pngs`` (:func:`plot_report`) are computed when not given.
+    """
+    import base64
+    import html
+
+    from .._io import write_text_atomic
+
+    rows = summarize(db_path) if rows is None else rows
+    pngs = plot_report(db_path, out_dir) if pngs is None else pngs
+    by_name = {Path(p).stem: Path(p) for p in pngs}
+    head = ["planner", "post", "runs", "solved", "plan ms (median)", "length m (mean)", "length m (median)",
+            "length IQR", "time ms (median)", "waypoints (median)", "valid", "min clearance m", "turns",
+            "curvature 1/m", "jerk m/s^3", "collision risk", "safety score"]
+    parts = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>kns-ompl report: "
+             f"{html.escape(Path(db_path).name)}</title><style>body{{font-family:sans-serif;margin:2em}}"
+             "table{border-collapse:collapse;font-size:13px}td,th{border:1px solid #ccc;padding:3px 6px;"
+             "text-align:right}td:nth-child(-n+2),th{text-align:left}img{max-width:100%}</style></head><body>",
+             f"<h1>Benchmark report: {html.escape(str(db_path))}</h1>"]
+    experiments = list(dict.fromkeys((r["experiment_id"], r["experiment"]) for r in rows))
+    for exp_id, exp in experiments:
+        parts.append(f"<h2>{html.escape(exp)} (experiment {exp_id})</h2><table><tr>"
+                     + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>")
+        for r in (r for r in rows if r["experiment_id"] == exp_id):
+            m = r["measures"]
+            get = lambda key, stat="mean": (m.get(key) or {}).get(stat)  # noqa: E731
+            valid = get("valid")
+            cells = [r["planner"], r["post"], str(r["runs"]),
+                     "-" if r["solved"] is None else f"{_num(r['solved'], 100, 0)}%",
+                     _num(r["plan_time"]["median"], 1e3, 1), _num(get("length")), _num(get("length", "median")),
+                     _num(get("length", "iqr")), _num(get("time", "median"), 1e3, 3),
+                     _num(get("waypoints", "median"), digits=0), "-" if valid is None else f"{_num(valid, 100, 0)}%",
+                     _num(get("min_clearance")), _num(get("turns"), digits=1), _num(get("curvature"), digits=3),
+                     _num(get("jerk"), digits=3), _num(get("collision_risk")), _num(get("safety_score"))]
+            parts.append("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in cells) + "</tr>")
+        parts.append("</table>")
+        png = by_name.get(log_name(exp, exp_id).replace(".log", ""))
+        if png is not None and png.is_file():
+            data = base64.b64encode(png.read_bytes()).decode()
+            parts.append(f"<p><img alt='{html.escape(exp)} box plots' src='data:image/png;base64,{data}'></p>")
+    parts.append("</body></html>\n")
+    return write_text_atomic(Path(out_dir) / "report.html", "\n".join(parts))
