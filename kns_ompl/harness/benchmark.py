@@ -44,7 +44,7 @@ class ExperimentPlan:
     """One experiment of a config: its database rows (written with the first run) and its tasks."""
 
     name: str
-    config_hash: str
+    config_hash: int
     record: ExperimentRecord
     planners: dict          # planner label -> PlannerRecord
     tasks: list             # one single-run Task per (planner, run), in execution order
@@ -142,8 +142,11 @@ def plan_experiments(config: BenchmarkConfig) -> list[ExperimentPlan]:
             name=name, timelimit=config.time_limit, memorylimit=config.memory_limit, runcount=config.runs,
             version=f"OMPL {ompl_version()}", hostname=host, cpuinfo=cpu, date=date, seed=str(config.seed),
             setup=block_text(setup_text(make_problem(scenario), instances)),
-            properties={"config_hash INTEGER": key, "obstacles INTEGER": scenario.obstacle_count,
-                        "robot_radius REAL": float(scenario.robot_radius)})
+            properties={})  # Planner Arena 1.0.1's Progress tab fails on any experiment property
+        context = {"config_hash": str(key), "obstacles": str(scenario.obstacle_count),
+                   "robot_radius": f"{float(scenario.robot_radius):.6g}"}
+        for planner_record in planners.values():  # the experiment's context, as common properties
+            planner_record.settings.update(context)
         pipelines = {(spec.label, post.label): PlannerRecord(
                          f"geometric_{pipeline_label(spec.label, post.label)}",
                          {**planners[spec.label].settings, "postprocessor": format_spec(post.name, post.resolved)})
@@ -259,7 +262,8 @@ def _run_plans(config: BenchmarkConfig, plans: list, out: Path, resume: bool, ex
             for plan in plans:
                 if plan.complete and plan.record.id is not None:
                     logs[plan.name] = _log(db, plan, out)
-            pending = batch_tasks([task for plan in plans for task in plan.pending], getattr(executor, "jobs", 1))
+            pending = batch_tasks([task for plan in plans for task in plan.pending], getattr(executor, "jobs", 1),
+                                  getattr(executor, "runs_per_task", RUNS_PER_TASK))
             for task, results in executor.results(pending):
                 plan, planner = by_key[(task.experiment, task.planner.label)]
                 for result in results:

@@ -66,7 +66,7 @@ class ExperimentRecord:
     hostname, cpuinfo, date, setup : str
     seed : str
     properties : dict
-        Experiment properties ``{"config_hash TEXT": value, ...}`` (OMPL's
+        Experiment properties ``{"name TYPE": value, ...}`` (OMPL's
         ``addExperimentParameter``), one word before the type.
     id : int or None
         Row id once written.
@@ -246,12 +246,14 @@ class BenchmarkDB:
                                  (None, planner.name, settings)).lastrowid
 
     # -- reading -----------------------------------------------------------------------------
-    def find_experiment(self, name: str, config_hash: str) -> int | None:
-        """Id of the latest experiment called ``name`` whose ``config_hash`` property is ``config_hash``."""
-        if "config_hash" not in self._columns("experiments"):
-            return None
-        row = self.conn.execute("SELECT MAX(id) FROM experiments WHERE name = ? AND config_hash = ?",
-                                (name, config_hash)).fetchone()
+    def find_experiment(self, name: str, config_hash) -> int | None:
+        """Id of the latest experiment called ``name`` with a planner whose common properties hold
+        ``config_hash = <config_hash>``."""
+        row = self.conn.execute(
+            "SELECT MAX(experiments.id) FROM experiments JOIN runs ON runs.experimentid = experiments.id "
+            "JOIN plannerConfigs ON plannerConfigs.id = runs.plannerid "
+            "WHERE experiments.name = ? AND instr(plannerConfigs.settings, ?) > 0",
+            (name, f"config_hash = {config_hash}\n;")).fetchone()
         return row[0]
 
     def finished_runs(self, experiment_id: int) -> set[tuple[str, int]]:

@@ -116,6 +116,7 @@ class DaskExecutor:
         if int(max_pending) < 1:
             raise ConfigError(f"max_pending must be >= 1, got {max_pending}")
         self.run = run
+        self.runs_per_task = 1  # a worker's death then concerns one run (the scheduler retries tasks whole)
         self.console = None if console is None else str(console)
         self.max_pending = int(max_pending)
         self.ignore_sigint = False           # set for clusters whose workers this process started

@@ -162,7 +162,7 @@ def test_logs_follow_ompl_s_grammar_line_by_line(outputs):
     for out in outputs:
         for log in out.glob("*.log"):
             seen = check_log_grammar(log.read_text())
-            assert seen["experiment property"] == 3 and seen["planner"] == seen["planner end"]
+            assert "experiment property" not in seen and seen["planner"] == seen["planner end"]
     seen = check_log_grammar(next(outputs[1].glob("*.log")).read_text())
     assert seen["progress property count"] == 2 and seen["progress run"] == 2 * 4  # RRT*, BIT*; 4 runs each
     text = next(outputs[0].glob("*.log")).read_text()

@@ -84,7 +84,7 @@ def test_planner_arena_loads_the_database(small):
                                                                           for k in ("kns", "ompl-shortcut")}
     attributes = set(data["attributes"])
     assert {"time", "solution length", "status", "kns length", "ompl shortcut valid", "none safety score"} <= attributes
-    assert {"config hash", "obstacles", "robot radius"} <= set(data["parameters"])
+    assert data["parameters"] == []  # none: Planner Arena 1.0.1's Progress tab fails on any
     assert data["experiments"]["version"].cast(str).to_list() == ["OMPL 2.0.1"] * 2
     assert set(data["enums"]["description"].to_list()) >= {"Exact solution", "Timeout", "Crash"}
 

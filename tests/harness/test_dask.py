@@ -65,7 +65,7 @@ def _attempt(marker_dir: str, task) -> int:
     n = 1
     while True:
         try:
-            os.close(os.open(os.path.join(marker_dir, f"{task.experiment}-{task.planner.label}-{task.run}-{n}"),
+            os.close(os.open(os.path.join(marker_dir, f"{task.experiment}-{task.planner.label}-{task.runs[0]}-{n}"),
                              os.O_CREAT | os.O_EXCL))
             return n
         except FileExistsError:
@@ -75,7 +75,7 @@ def _attempt(marker_dir: str, task) -> int:
 def _killing_run(task, marker_dir: str, once: tuple, always: tuple):
     """run_task, except that the worker process dies on the first attempt of ``once`` and on every one of ``always``."""
     n = _attempt(marker_dir, task)
-    if task.key == always or (task.key == once and n == 1):
+    if task.run_key(0) == always or (task.run_key(0) == once and n == 1):
         os._exit(9)  # the worker dies mid-task, as on a crash inside OMPL
     return run_task(task)
 
@@ -91,9 +91,9 @@ def test_a_killed_worker_loses_no_finished_run_and_its_run_is_retried_once_then_
     assert summary.ran == 18 and all(e["done"] == e["runs"] == 9 for e in summary.experiments)
     got = run_rows(tmp_path / "out" / "benchmark.db", timings=False)
     assert got.keys() == rows.keys()
-    crashed = ("SE05", "geometric_GridAPF", 2)
-    assert got[crashed]["status"] == CRASH and got[crashed]["solved"] == 0
-    assert {k: v for k, v in got.items() if k != crashed} == {k: v for k, v in rows.items() if k != crashed}
+    crashed = {("SE05", f"geometric_GridAPF{k}", 2) for k in ("", "+kns", "+ompl-shortcut")}  # with its P+K
+    assert all(got[c]["status"] == CRASH and got[c]["solved"] == 0 for c in crashed)
+    assert {k: v for k, v in got.items() if k not in crashed} == {k: v for k, v in rows.items() if k not in crashed}
     # the run that always kills its worker is retried once, not a third time; the other one was retried
     # (a finished run whose result died with a worker before it reached the client is run again too)
     attempts = {p.name for p in markers.iterdir()}
@@ -130,13 +130,14 @@ def test_resume_on_dask_completes_an_interrupted_sweep(local, client, tmp_path):
     config, rows = local
     with pytest.raises(KeyboardInterrupt):
         run_benchmark(load_config(config), tmp_path, executor=_Interrupting(DaskExecutor(client), after=5))
-    assert len(run_rows(tmp_path / "benchmark.db")) == 5
+    # the wrapper hides DaskExecutor.runs_per_task: tasks of 3 runs, each with its 2 post-processed entries
+    assert len(run_rows(tmp_path / "benchmark.db")) == 5 * 3 * 3
     deadline = time.monotonic() + 10  # the runs still pending were cancelled (asynchronously)
     while client.run_on_scheduler(_scheduler_tasks) and time.monotonic() < deadline:
         time.sleep(0.05)
     assert client.run_on_scheduler(_scheduler_tasks) == 0
     summary = run_benchmark(load_config(config), tmp_path, resume=True, executor=DaskExecutor(client, max_pending=2))
-    assert summary.skipped == 5 and summary.ran == 13
+    assert summary.skipped == 15 and summary.ran == 3
     assert run_rows(tmp_path / "benchmark.db", timings=False) == rows
     assert table(tmp_path / "benchmark.db", "SELECT count(*) FROM experiments") == [(2,)]
 

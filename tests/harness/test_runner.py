@@ -8,6 +8,7 @@ import pytest
 from harness_helpers import SMALL, write
 
 from kns_ompl.harness import LocalExecutor, derive_seed, load_config, plan_experiments, run_task
+from kns_ompl.harness.benchmark import batch_tasks
 from kns_ompl.harness.runner import prepare_process
 
 
@@ -30,25 +31,31 @@ def test_seeds_depend_only_on_what_they_name():
 
 def test_a_task_gives_the_same_values_whatever_ran_before(tasks):
     prepare_process(None, quiet=False)
-    first = [run_task(t) for t in tasks]
-    again = [run_task(t) for t in reversed(tasks)][::-1]
+    first = [r for t in tasks for r in run_task(t)]
+    again = [r for t in reversed(tasks) for r in run_task(t)][::-1]
     assert [_without_timings(a) for a in first] == [_without_timings(b) for b in again]
     assert all(r["warnings"] == [] and r["seconds"] > 0 for r in first)
     props = first[0]["properties"]
-    assert props["run index INTEGER"] == 0 and props["seed INTEGER"] == tasks[0].seed
+    assert props["run index INTEGER"] == 0 and props["seed INTEGER"] == tasks[0].seeds[0]
+    assert all(isinstance(v, (int, float)) or v is None for v in props.values())
+    # several runs in one task (one ompl.tools.Benchmark call) give the values of one run per task
+    batched = [r for t in batch_tasks(tasks) for r in run_task(t)]
+    assert len(batched) == len(first) and {r["key"] for r in batched} == {r["key"] for r in first}
+    by_key = {r["key"]: r for r in first}
+    assert all(_without_timings(r) == _without_timings(by_key[r["key"]]) for r in batched)
     assert all(isinstance(v, (int, float)) or v is None for v in props.values())
 
 
 def _die_on_run_1(task):
-    if task.run == 1 and task.planner.label == "RRTConnect":
+    if 1 in task.runs and task.planner.label == "RRTConnect":
         os._exit(3)  # a crash inside OMPL, as the pool sees it
     return run_task(task)
 
 
 def test_a_worker_that_dies_twice_gives_a_crashed_run_and_the_rest_goes_on(tasks):
-    with LocalExecutor(jobs=2, run=_die_on_run_1) as executor:
-        results = {task.key: result for task, result in executor.results(tasks)}
-    assert set(results) == {t.key for t in tasks}
+    with LocalExecutor(jobs=2, run=_die_on_run_1) as executor:  # tasks of 3 runs: retried run by run
+        results = {r["key"]: r for _, result in executor.results(batch_tasks(tasks)) for r in result}
+    assert set(results) == {t.run_key(0) for t in tasks}
     crashed = results[("SE01", "RRTConnect", 1)]
     assert crashed["properties"]["status ENUM"] == 7 and crashed["warnings"]  # OMPL's Crash
     assert all(r["properties"]["status ENUM"] == 6 for k, r in results.items() if k != ("SE01", "RRTConnect", 1))
@@ -62,10 +69,10 @@ def test_the_memory_limit_stops_planning(tasks):
 
     task = dataclasses.replace(tasks[0], planner=PlannerSpec("prm", {}, "PRM"), time_limit=5.0, memory_limit=0.05)
     t0 = time.perf_counter()
-    props = run_task(task)["properties"]
+    props = run_task(task)[0]["properties"]
     assert time.perf_counter() - t0 < 4.0
     assert props["memory limit reached BOOLEAN"] == 1 and props["time REAL"] < 4.0
-    relaxed = run_task(dataclasses.replace(task, time_limit=0.2, memory_limit=4096.0))["properties"]
+    relaxed = run_task(dataclasses.replace(task, time_limit=0.2, memory_limit=4096.0))[0]["properties"]
     assert relaxed["memory limit reached BOOLEAN"] == 0 and relaxed["time REAL"] >= 0.2
 
 
