@@ -127,6 +127,12 @@ def test_report_prints_the_table_and_writes_plots(small, tmp_path, run_cli):
     assert any(line.split()[:3] == ["SE01", "GridAPF", "kns"] for line in lines)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["SE01-1.png", "SE05-2.png"]
     assert (tmp_path / "SE01-1.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert any(line.split()[1:3] == ["KPIECE1_r8", "ompl-shortcut"] for line in lines)  # names are never cut
+    code, stdout, _ = run_cli("report", out / "benchmark.db", "--out", tmp_path / "html", "--html")
+    page = (tmp_path / "html" / "report.html").read_text()
+    assert code == 0 and stdout.splitlines()[-1] == f"html {tmp_path / 'html' / 'report.html'}"
+    assert page.count("<table>") == 2 and page.count("data:image/png;base64,") == 2
+    assert page.count("<td>KPIECE1_r8</td><td>ompl-shortcut</td>") == 2
     code, stdout, _ = run_cli("report", out / "benchmark.db", "--out", tmp_path, "--json")
     rows = json.loads(stdout)
     apf = next(r for r in rows if r["experiment"] == "SE01" and r["planner"] == "GridAPF" and r["post"] == "none")

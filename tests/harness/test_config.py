@@ -36,6 +36,11 @@ postprocessors = ["kns", "rdp:epsilon=0.5", { name = "rdp", label = "rdp_fine", 
 
 
 BROKEN = [
+    ("simplifier = 'ompl-max'", "simplifier: 'ompl-max' is not a configured post-processor; valid: kns, "
+                                "ompl-shortcut"),
+    ("simplifier = 3", "simplifier: expected a string"),
+    ("planners = ['rrtconnect', { name = 'rrt', label = 'RRTConnect+kns' }]",
+     "planners[1].label: 'RRTConnect+kns' is the entry of planner 'RRTConnect' followed by post-processor 'kns'"),
     ("runs = 0", "runs: must be >= 1, got 0"),
     ("time_limit = -1", "time_limit: must be > 0"),
     ("memory_limit = 'lots'", "memory_limit: expected a number"),
