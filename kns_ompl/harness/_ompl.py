@@ -24,7 +24,8 @@ from ompl import base as ob
 from ompl import tools as ot
 from ompl import util as ou
 
-from ..ompl_adapter import OmplProblem, check_path, mean_state_clearance, path_to_array, seed_ompl
+from ..ompl_adapter import OmplProblem, mean_state_clearance, path_to_array, seed_ompl
+from ..postprocess.evaluate import solution_properties
 from .properties import TYPES, parse_value
 
 __all__ = ["CRASH", "status_names", "process_memory", "PlannedRun", "benchmark_runs", "planner_settings",
@@ -127,7 +128,7 @@ def benchmark_runs(problem: OmplProblem, planners: list, seeds: list[int], time_
     -------
     list of PlannedRun, one per planner, in order.
     """
-    setup, si, space, world = problem.setup, problem.si, problem.space, problem.world
+    setup, si, world = problem.setup, problem.si, problem.world
     bench = ot.Benchmark(setup, "kns-ompl")
     for planner in planners:
         bench.addPlanner(planner)
@@ -146,7 +147,7 @@ def benchmark_runs(problem: OmplProblem, planners: list, seeds: list[int], time_
             if setup.haveSolutionPath():
                 pdef, solution = setup.getProblemDefinition(), setup.getSolutionPath()
                 path = path_to_array(solution, si.getStateDimension())
-                # as OMPL's Benchmark computes them, at full precision; check() and clearance() on the array
+                # as OMPL's Benchmark computes them, at full precision; clearance() on the array
                 extra = {
                     "approximate solution BOOLEAN": pdef.hasApproximateSolution(),
                     "solution difference REAL": pdef.getSolutionDifference(),
@@ -154,9 +155,7 @@ def benchmark_runs(problem: OmplProblem, planners: list, seeds: list[int], time_
                     "solution smoothness REAL": solution.smoothness(),
                     "solution clearance REAL": mean_state_clearance(world, path),
                     "solution segments INTEGER": solution.getStateCount() - 1,
-                    "correct solution BOOLEAN": check_path(world, space, path),
-                    "correct solution strict BOOLEAN": check_path(world, space, path,
-                                                                  4 * space.getValidSegmentCountFactor()),
+                    **solution_properties(path, world),  # the exact check: the post-processors' verdict
                 }
             planner.clear()  # the run's graph is recorded; free it
             if after_run is not None:
