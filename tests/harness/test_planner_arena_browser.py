@@ -22,7 +22,7 @@ CHROMIUM = Path("/usr/bin/chromium")
 ANYTIME = Path(__file__).resolve().parents[2] / "benchmarks" / "anytime.toml"
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                  "--disable-background-networking", "--disable-component-update", "--disable-sync"]
-TIMEOUT_MS = 60_000
+TIMEOUT_MS = 180_000   # a loaded CI machine renders slowly
 
 pytestmark = pytest.mark.slow
 

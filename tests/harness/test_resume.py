@@ -49,9 +49,12 @@ def _wait_for_runs(db: Path, at_least: int, proc, timeout: float = 60.0) -> int:
 def _consistent(db: Path) -> int:
     assert table(db, "PRAGMA integrity_check") == [("ok",)]
     rows = run_rows(db)  # asserts no duplicate (experiment, planner, run)
-    for key, row in rows.items():  # every committed row is whole
+    raw = {k: v for k, v in rows.items() if "+" not in k[1]}
+    for key, row in raw.items():  # every committed row is whole, and committed with its entry P+kns
         assert {"time", "status", "seed", "none_length", "kns_length", "kns_valid"} <= set(row), key
-    return len(rows)
+        assert {"time", "status", "seed", "solution_length"} <= set(rows[(key[0], key[1] + "+kns", key[2])]), key
+    assert len(rows) == 2 * len(raw)
+    return len(raw)
 
 
 @pytest.mark.slow
@@ -61,7 +64,7 @@ def test_killed_run_leaves_a_consistent_database_and_resume_completes_it(tmp_pat
     out = tmp_path / "out"
     proc = _start(config, out)
     try:
-        _wait_for_runs(out / "benchmark.db", 6, proc)
+        _wait_for_runs(out / "benchmark.db", 2 * 6, proc)  # 6 runs and their entries GridAPF+kns, ...
     finally:
         proc.kill()  # SIGKILL: no chance to clean up
         proc.communicate(timeout=30)
@@ -91,7 +94,7 @@ def test_ctrl_c_stops_the_workers_and_keeps_the_finished_runs(tmp_path):
     out = tmp_path / "out"
     proc = _start(config, out, "--jobs", "2")
     try:
-        _wait_for_runs(out / "benchmark.db", 4, proc)
+        _wait_for_runs(out / "benchmark.db", 2 * 4, proc)  # 4 runs and their entries RRTConnect+kns, ...
         os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C in a terminal does
         _, err = proc.communicate(timeout=30)
     finally:
