@@ -247,7 +247,12 @@ def run_task(task: Task) -> list[dict]:
     def after_run(i: int, raw):
         return None if raw is None else _post_process(task, problem, checker, task.seeds[i], raw)
 
-    planned = benchmark_runs(problem, planners, list(task.seeds), task.time_limit, task.memory_limit, after_run)
+    try:
+        planned = benchmark_runs(problem, planners, list(task.seeds), task.time_limit, task.memory_limit, after_run)
+    except Exception as exc:  # a (Python) planner raised through OMPL's Benchmark: find the run, record a Crash
+        if len(task.runs) > 1:
+            return [result for single in task.split() for result in run_task(single)]
+        return crashed_run(task, f"planner {task.planner.label} raised {type(exc).__name__}: {exc}")
     overhead = (time.perf_counter() - t_start - sum(p.seconds for p in planned)) / len(planned)
     results = []
     for i, run in enumerate(planned):

@@ -94,3 +94,24 @@ def test_the_progress_bar_only_on_a_terminal_outside_ci(monkeypatch):
         bar.update("B")
     text = stream.getvalue()
     assert "A 1/2, B 1/1" in text and "2/3" in text
+
+
+def test_a_planner_that_raises_gives_crashed_runs_and_its_task_mates_still_run(tasks, monkeypatch):
+    from kns_ompl.harness.benchmark import batch_tasks
+    from kns_ompl.planners.grid_apf import GridAPF
+
+    task = next(t for t in batch_tasks(tasks) if t.planner.label == "GridAPF")
+    calls = []
+
+    def solve(self, ptc):
+        calls.append(1)
+        if len(calls) in (2, 4):  # run 1: 2nd call in the task's Benchmark call, 4th when the runs go alone
+            raise RuntimeError("planner bug")
+        return original(self, ptc)
+
+    original = GridAPF.solve
+    monkeypatch.setattr(GridAPF, "solve", solve)
+    results = run_task(task)  # the Benchmark call fails, then each run alone: runs 0 and 2 succeed
+    assert [r["properties"]["status ENUM"] for r in results] == [6, 7, 6]
+    assert results[1]["warnings"] == [f"run {task.run_key(1)}: planner GridAPF raised RuntimeError: planner bug"]
+    assert results[1]["pipelines"]["kns"]["status ENUM"] == 7 and results[0]["properties"]["solved BOOLEAN"] == 1
