@@ -116,6 +116,13 @@ def test_planner_arena_plots_every_planner_entry_and_the_progress_of_best_cost(a
             assert _errors(page) == []
             if shots:
                 page.screenshot(path=str(Path(shots) / "plannerarena_performance.png"), full_page=True)
+            # the simplifier's "simplified solution length": Planner Arena's switch draws it beside each box
+            before = _plot_src(page, "performance")
+            page.check("#performance-advanced_options")
+            page.check("#performance-show_simplified")
+            _wait_for_new_plot(page, "performance", before)
+            assert _errors(page) == []
+            page.uncheck("#performance-advanced_options")
 
             page.get_by_role("tab", name="Progress").click()
             page.locator("#progress-attribute").wait_for(timeout=TIMEOUT_MS)
