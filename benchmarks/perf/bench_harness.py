@@ -8,8 +8,9 @@ run count, then ``saveResultsToFile``), each in a fresh process, at
 ``SHORT_RUNS`` and ``LONG_RUNS`` runs.  Overhead = wall time - the recorded
 planning time (and, for the harness, the recorded time of ``none``); per run
 = (overhead at LONG_RUNS - overhead at SHORT_RUNS) / (LONG_RUNS - SHORT_RUNS),
-so start-up and once-per-experiment costs cancel.  Repeated in the order
-harness, OMPL, OMPL, harness (full) or once (quick); medians.  The harness's
+so start-up and once-per-experiment costs cancel.  Repeated 3 times,
+alternating harness and OMPL (full), or once (quick); the minimum overhead of
+each run count (the least disturbed repeat on a shared machine).  The harness's
 extra work per run: measuring the raw path (``evaluate``), reading it back from
 OMPL, the database commit.
 
@@ -120,17 +121,18 @@ def _measure(kind: str, runs: int, out: Path) -> float:
 
 
 def _overhead_row(quick: bool, tmp: Path) -> dict:
-    order = ("harness", "ompl") if quick else ("harness", "ompl", "ompl", "harness")
-    per_run: dict = {"harness": [], "ompl": []}
+    order = ("harness", "ompl") * (1 if quick else 3)
+    samples: dict = {(kind, n): [] for kind in ("harness", "ompl") for n in (SHORT_RUNS, LONG_RUNS)}
     for k, kind in enumerate(order):
-        short = _measure(kind, SHORT_RUNS, tmp / f"{kind}-{k}-short")
-        long = _measure(kind, LONG_RUNS, tmp / f"{kind}-{k}-long")
-        per_run[kind].append((long - short) / (LONG_RUNS - SHORT_RUNS))
-    harness, ompl = statistics.median(per_run["harness"]), statistics.median(per_run["ompl"])
+        for n in (SHORT_RUNS, LONG_RUNS):
+            samples[(kind, n)].append(_measure(kind, n, tmp / f"{kind}-{k}-{n}"))
+    # minima: the least disturbed of the repeats on a shared machine
+    per_run = {kind: (min(samples[(kind, LONG_RUNS)]) - min(samples[(kind, SHORT_RUNS)])) / (LONG_RUNS - SHORT_RUNS)
+               for kind in ("harness", "ompl")}
     return {"bench": "harness", "row": "overhead", "short_runs": SHORT_RUNS, "long_runs": LONG_RUNS,
-            "repeats": len(per_run["harness"]), "harness_per_run_ms": 1e3 * harness, "ompl_per_run_ms": 1e3 * ompl,
-            "extra_per_run_ms": 1e3 * (harness - ompl),
-            "samples_ms": {k: [1e3 * v for v in vs] for k, vs in per_run.items()}}
+            "repeats": order.count("harness"), "harness_per_run_ms": 1e3 * per_run["harness"],
+            "ompl_per_run_ms": 1e3 * per_run["ompl"], "extra_per_run_ms": 1e3 * (per_run["harness"] - per_run["ompl"]),
+            "samples_ms": {f"{kind} {n} runs": [1e3 * v for v in vs] for (kind, n), vs in samples.items()}}
 
 
 # --------------------------------------------------------------------------
@@ -235,12 +237,12 @@ def targets(rows: list[dict]) -> list[dict]:
 def markdown(rows: list[dict]) -> str:
     over = next(r for r in rows if r["row"] == "overhead")
     thr = next(r for r in rows if r["row"] == "throughput")
-    samples = ", ".join(f"{k}: " + " / ".join(f"{v:.2f}" for v in vs) for k, vs in over["samples_ms"].items())
+    samples = "; ".join(f"{k}: " + " / ".join(f"{v:.0f}" for v in vs) for k, vs in over["samples_ms"].items())
     lines = [
         f"Overhead per run, RRTConnect on SE05 (only the raw path measured), jobs 1, the same runs through "
         f"`kns-ompl bench` and through a plain `ompl.tools.Benchmark` script; per run = slope of (wall - recorded "
-        f"planning time) from {over['short_runs']} to {over['long_runs']} runs, fresh processes, median of "
-        f"{over['repeats']} ({samples} ms).",
+        f"planning time) from {over['short_runs']} to {over['long_runs']} runs, fresh processes, minimum of "
+        f"{over['repeats']} repeats per run count (overheads [ms]: {samples}).",
         "",
         "| | per run [ms] |",
         "|---|---:|",
