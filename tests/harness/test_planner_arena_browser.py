@@ -16,7 +16,7 @@ import time
 from pathlib import Path
 
 import pytest
-from harness_helpers import bench
+from harness_helpers import bench, write
 
 CHROMIUM = Path("/usr/bin/chromium")
 ANYTIME = Path(__file__).resolve().parents[2] / "benchmarks" / "anytime.toml"
@@ -35,12 +35,16 @@ def _free_port() -> int:
 
 @pytest.fixture(scope="module")
 def arena(tmp_path_factory):
-    """Planner Arena serving the database of ``benchmarks/anytime.toml``; its URL and planner entries."""
+    """Planner Arena serving the database of ``benchmarks/anytime.toml`` (8 runs of 1 s); its URL and entries."""
     if not CHROMIUM.exists():
         pytest.skip(f"no Chromium at {CHROMIUM} (Debian: apt-get install chromium)")
     pytest.importorskip("playwright.sync_api", reason="the playwright package is not installed")
     out = tmp_path_factory.mktemp("arena-browser")
-    code, _, err = bench("bench", ANYTIME, "--out", out)
+    # more and longer runs than the file: Planner Arena smooths the progress samples with loess (span 0.1),
+    # which fails ("Chernobyl! trL>n") with about 40 samples per planner
+    config = write(out / "anytime.toml", ANYTIME.read_text().replace("runs = 4", "runs = 8").replace(
+        "time_limit = 0.5 ", "time_limit = 1.0 "))
+    code, _, err = bench("bench", config, "--out", out)
     assert code == 0, err
     port = _free_port()
     env = dict(os.environ, DATABASE=str(out / "benchmark.db"))
@@ -88,7 +92,8 @@ def _wait_for_new_plot(page, panel: str, old: str | None) -> None:
             if _plot_src(page, panel) == src:
                 return
         page.wait_for_timeout(200)
-    raise AssertionError(f"no new {panel} plot within {TIMEOUT_MS / 1e3:.0f} s")
+    text = page.locator(f"#{panel}-plot").inner_text()
+    raise AssertionError(f"no new {panel} plot within {TIMEOUT_MS / 1e3:.0f} s; the plot area says: {text!r}")
 
 
 def _errors(page) -> list[str]:
