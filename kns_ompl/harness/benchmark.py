@@ -263,7 +263,10 @@ def _run_plans(config: BenchmarkConfig, plans: list, out: Path, resume: bool, ex
                 for rec in plan.records():  # new runs join the planner rows of the earlier ones
                     rec.id = ids.get(rec.name)
                 names = {rec.name: label for label, rec in plan.planners.items()}
-                surplus = db.surplus_runs(found, {(plan.planners[t.planner.label].name, t.run) for t in plan.tasks})
+                wanted = {(rec.name, t.runs[0]) for t in plan.tasks
+                          for rec in [plan.planners[t.planner.label]]
+                          + [r for (p, _), r in plan.pipelines.items() if p == t.planner.label]}
+                surplus = db.surplus_runs(found, wanted)
                 if surplus:  # two writers or an older version left duplicates: keep each run's first row
                     db.delete_runs(surplus)
                     plan.repaired = len(surplus)

@@ -54,7 +54,7 @@ def test_a_second_bench_on_the_same_out_is_refused_with_one_line(tmp_path, secon
     assert other.returncode == 2 and err.count("\n") == 1, err
     assert f"is in use by another kns-ompl bench (pid {first.pid} on " in err and "Traceback" not in err
     rows = _no_surplus(out / "benchmark.db")
-    assert len(rows) == 2 * runs
+    assert len(rows) == 2 * 2 * runs  # grid-apf and rrtconnect, each raw and +kns
     assert table(out / "benchmark.db", "SELECT count(*) FROM experiments") == [(1,)]
     assert not (out / LOCK_FILE).exists()
 
@@ -65,7 +65,7 @@ def test_a_lock_file_left_by_a_killed_process_does_not_block(tmp_path):
     write(out / LOCK_FILE, "pid 999999 on elsewhere since 2026-01-01T00:00:00: kns-ompl bench\n")
     code, stdout, err = bench("bench", config, "--out", out)
     assert code == 0, err
-    assert len(run_rows(out / "benchmark.db")) == 2 and not (out / LOCK_FILE).exists()
+    assert len(run_rows(out / "benchmark.db")) == 2 * 2 and not (out / LOCK_FILE).exists()  # each raw and +kns
 
 
 def test_the_lock_is_reentrant_here_and_exclusive_for_other_processes(tmp_path):
@@ -124,17 +124,17 @@ def test_resume_removes_duplicate_and_surplus_runs(tmp_path):
     assert bench("bench", config, "--out", out)[0] == 0
     db = out / "benchmark.db"
     clean = run_rows(db, timings=False)
-    with sqlite3.connect(db) as conn:  # what two writers without a lock left: 4 duplicates, 1 run too many
+    with sqlite3.connect(db) as conn:  # what two writers without a lock left: 8 duplicates, 1 run too many
         columns = [r[1] for r in conn.execute("PRAGMA table_info(runs)") if r[1] != "id"]
         names = ", ".join(columns)
         conn.execute(f"INSERT INTO runs ({names}) SELECT {names} FROM runs ORDER BY id")
         conn.execute(f"INSERT INTO runs ({names}) SELECT {names.replace('run_index', '7')} FROM runs LIMIT 1")
-    assert table(db, "SELECT count(*) FROM runs") == [(9,)]
+    assert table(db, "SELECT count(*) FROM runs") == [(17,)]  # 2 planners x 2 runs, each raw and +kns, twice; +1
     code, stdout, err = bench("bench", config, "--out", out, "--resume")
     assert code == 0, err
-    assert "resumed, removed 5 surplus runs (duplicates or beyond the config), 4/4 runs" in stdout
+    assert "resumed, removed 9 surplus runs (duplicates or beyond the config), 4/4 runs" in stdout
     assert run_rows(db, timings=False) == clean
     log = (out / "SE01-1.log").read_text()
-    assert log.count("\n2 runs\n") == 2  # the log, written again, lists each planner's 2 runs
+    assert log.count("\n2 runs\n") == 4  # the log, written again, lists each planner entry's 2 runs (P and P+kns)
     code, stdout, _ = bench("bench", config, "--out", out, "--resume")
     assert code == 0 and "removed" not in stdout and stdout.splitlines()[-1].startswith("0 runs")
