@@ -35,7 +35,7 @@ DEFAULTS = {
 
 _TOP_FIELDS = frozenset({
     "name", "description", "source", "notes", "robot_radius", "start", "goal",
-    "goal_tolerance", "bounds", "obstacles", "collision", "planners",
+    "goal_tolerance", "bounds", "obstacles", "collision", "planners", "space",
 })
 _OBSTACLE_FIELDS = {"disc": frozenset({"type", "center", "radius"}), "box": frozenset({"type", "min", "max"})}
 
@@ -124,6 +124,10 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
             raise ScenarioError(
                 f"unknown scenario {text!r}: not a file and not a built-in "
                 f"(built-ins: {', '.join(builtin_scenarios())})")
+    if path.suffix.lower() == ".cfg":
+        from .omplapp import load_cfg
+
+        return load_cfg(path)
     data = load_toml_or_yaml(path, ScenarioError)
     return scenario_from_dict(data, source=str(path), default_name=path.stem)
 
@@ -133,6 +137,10 @@ def scenario_from_dict(data: dict, source: str = "<scenario>", default_name: str
     r = Reader(source, ScenarioError)
     if not isinstance(data, dict):
         raise ScenarioError(f"{source}: top level must be a table")
+    if data.get("space", "R2") != "R2":  # SE2, SE3, R3: rigid bodies (kns_ompl.rigid_scenario)
+        from .rigid_scenario import rigid_scenario_from_dict
+
+        return rigid_scenario_from_dict(data, source, default_name)
     r.reject_unknown(data, _TOP_FIELDS)
     name = r.string(data, "name", default=default_name)
     robot_radius = r.number(data, "robot_radius", default=DEFAULT_ROBOT_RADIUS, minimum=0.0)

@@ -1,0 +1,168 @@
+"""Triangle meshes from files, in OMPL.app's frame, as python-fcl ``BVHModel`` objects.
+
+Files load with ``trimesh`` (COLLADA ``.dae`` through ``pycollada``, ``.stl``,
+``.obj``, ``.ply``, ...). The frame is the one OMPL.app's Assimp loader gives,
+so OMPL.app's start, goal and ``*.path`` states are valid in our world:
+
+1. every scene node's transform is applied to its geometry;
+2. a COLLADA file's ``<up_axis>`` is converted to Y-up, as Assimp does:
+   ``Z_UP`` maps ``(x, y, z) -> (x, z, -y)``, ``X_UP`` maps
+   ``(x, y, z) -> (-y, x, z)``, ``Y_UP`` (and every non-COLLADA file) is kept;
+3. a robot mesh is shifted so that the mean of its vertices is the origin
+   (:meth:`TriangleMesh.centred`), OMPL.app's robot reference point.
+
+Loaded meshes are cached per file (resolved path, size and modification time).
+Every problem with a file (missing, unreadable, not a mesh, no triangles) raises
+:class:`~kns_ompl.errors.ScenarioError` with one line naming the file.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import re
+from pathlib import Path
+
+import fcl
+import numpy as np
+
+from .errors import ScenarioError
+
+__all__ = ["TriangleMesh", "load_mesh", "up_axis", "UP_AXIS_TO_Y_UP", "MESH_SUFFIXES"]
+
+MESH_SUFFIXES = (".dae", ".stl", ".obj", ".ply", ".off", ".glb", ".gltf")
+#: Rotation taking a COLLADA file's up axis to Y-up (Assimp's convention, which OMPL.app uses).
+UP_AXIS_TO_Y_UP = {
+    "Y_UP": np.eye(3),
+    "Z_UP": np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]]),
+    "X_UP": np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]),
+}
+_UP_AXIS = re.compile(rb"<up_axis>\s*([XYZ]_UP)\s*</up_axis>")
+_HEADER_BYTES = 1 << 16  # the <asset> block (with <up_axis>) comes first in a COLLADA file
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class TriangleMesh:
+    """A triangle soup in the world frame.
+
+    Attributes
+    ----------
+    vertices : (V, 3) ndarray [m]
+    faces : (F, 3) ndarray of int
+        Vertex indices of each triangle.
+    source : str
+        The file it came from (for messages), or a description.
+    """
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    source: str = "<mesh>"
+
+    @property
+    def bounds(self) -> np.ndarray:
+        """``[[xmin, ymin, zmin], [xmax, ymax, zmax]]`` [m], (2, 3)."""
+        return np.array([self.vertices.min(axis=0), self.vertices.max(axis=0)])
+
+    @property
+    def vertex_mean(self) -> np.ndarray:
+        """Mean of the vertices [m], (3,): OMPL.app's robot reference point."""
+        return self.vertices.mean(axis=0)
+
+    def centred(self) -> "TriangleMesh":
+        """The mesh shifted so that the mean of its vertices is the origin (OMPL.app's robot frame)."""
+        return TriangleMesh(self.vertices - self.vertex_mean, self.faces, self.source)
+
+    def transformed(self, rotation=None, translation=None) -> "TriangleMesh":
+        """``R @ v + t`` of every vertex; ``rotation`` (3, 3), ``translation`` (3,) [m]."""
+        v = self.vertices
+        if rotation is not None:
+            v = v @ np.asarray(rotation, dtype=float).T
+        if translation is not None:
+            v = v + np.asarray(translation, dtype=float)
+        return TriangleMesh(v, self.faces, self.source)
+
+    def bvh(self) -> fcl.BVHModel:
+        """A new FCL ``BVHModel`` of the triangles (FCL copies the arrays)."""
+        model = fcl.BVHModel()
+        model.beginModel(len(self.vertices), len(self.faces))
+        model.addSubModel(np.ascontiguousarray(self.vertices, dtype=np.float64),
+                          np.ascontiguousarray(self.faces, dtype=np.int32))
+        model.endModel()
+        return model
+
+    @classmethod
+    def from_trimesh(cls, mesh, source: str = "<trimesh>") -> "TriangleMesh":
+        """From a ``trimesh.Trimesh`` (its vertices and faces as they are)."""
+        return cls(np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces, dtype=np.int64), source)
+
+
+def up_axis(path: str | Path) -> str:
+    """The ``<up_axis>`` of a COLLADA file (``"Y_UP"`` when absent, as COLLADA's default); ``"Y_UP"`` otherwise."""
+    path = Path(path)
+    if path.suffix.lower() != ".dae":
+        return "Y_UP"
+    with path.open("rb") as handle:
+        match = _UP_AXIS.search(handle.read(_HEADER_BYTES))
+    return match.group(1).decode() if match else "Y_UP"
+
+
+def load_mesh(path: str | Path, field: str = "mesh") -> TriangleMesh:
+    """The triangles of mesh file ``path`` in OMPL.app's world frame (see the module notes).
+
+    Parameters
+    ----------
+    path : str or Path
+    field : str
+        Names the field in error messages (e.g. ``"robot"`` or ``"obstacles[2].file"``).
+
+    Raises
+    ------
+    ScenarioError
+        Missing, unreadable or empty file, or one without triangles: one line
+        naming the file and ``field``.
+    """
+    p = Path(path)
+    try:
+        stat = p.resolve().stat()
+    except OSError as exc:
+        raise ScenarioError(f"{path}: {field}: cannot read the mesh file: {exc.strerror or exc}") from None
+    if not p.is_file():
+        raise ScenarioError(f"{path}: {field}: not a file")
+    if p.suffix.lower() not in MESH_SUFFIXES:
+        raise ScenarioError(f"{path}: {field}: unsupported mesh type {p.suffix or '(none)'!r}; "
+                            f"use one of {', '.join(MESH_SUFFIXES)}")
+    return _load_cached(str(p.resolve()), stat.st_size, stat.st_mtime_ns, field)
+
+
+@functools.lru_cache(maxsize=64)
+def _load_cached(path: str, size: int, mtime_ns: int, field: str) -> TriangleMesh:
+    import trimesh
+
+    if size == 0:
+        raise ScenarioError(f"{path}: {field}: the mesh file is empty")
+    try:
+        scene = trimesh.load(path, force="scene")
+        axis = up_axis(path)
+    except Exception as exc:  # trimesh and pycollada raise many types for broken files
+        reason = " ".join(str(exc).split())[:200] or type(exc).__name__
+        raise ScenarioError(f"{path}: {field}: cannot read the mesh: {reason}") from None
+    vertices, faces, count = [], [], 0
+    for node in scene.graph.nodes_geometry:
+        matrix, name = scene.graph[node]
+        geometry = scene.geometry[name]
+        tri = getattr(geometry, "faces", None)
+        if tri is None or not len(tri):
+            continue  # points or lines: nothing to collide with
+        v = np.asarray(geometry.vertices, dtype=float) @ matrix[:3, :3].T + matrix[:3, 3]
+        vertices.append(v)
+        faces.append(np.asarray(tri, dtype=np.int64) + count)
+        count += len(v)
+    if not faces:
+        raise ScenarioError(f"{path}: {field}: the mesh has no triangles")
+    v = np.vstack(vertices) @ UP_AXIS_TO_Y_UP[axis].T
+    if not np.isfinite(v).all():
+        raise ScenarioError(f"{path}: {field}: the mesh has non-finite vertex coordinates")
+    mesh = TriangleMesh(v, np.vstack(faces), path)
+    mesh.vertices.setflags(write=False)
+    mesh.faces.setflags(write=False)
+    return mesh

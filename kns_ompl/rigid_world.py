@@ -1,0 +1,253 @@
+"""Collision checking of a rigid robot in SE(2), SE(3) or R^3 with python-fcl.
+
+States are plain arrays in OMPL.app's order:
+
+- ``SE2``: ``(x, y, theta)`` [m, m, rad], a rotation about z in the z = 0 plane;
+- ``SE3``: ``(x, y, z, qx, qy, qz, qw)`` [m, -];
+- ``R3``: ``(x, y, z)`` [m], a translating robot.
+
+:class:`RigidWorld` answers validity (bounds, then FCL collision of the robot
+with every obstacle through FCL's dynamic AABB tree), clearance (FCL distance)
+and motions. A motion is the one OMPL interpolates (translation linear, SE(2)
+angle along the shorter arc, SE(3) slerp), checked by conservative
+advancement: at fraction ``t`` the robot is ``d`` away from every obstacle, and
+no robot point moves faster than ``|dp| + reach * |dphi|`` per unit of ``t``
+(``reach``: the robot's largest distance from its reference point), so the
+motion is free up to ``t + d / speed``. A motion is accepted only when this
+covers it; it is refused when ``d`` falls to :data:`CONTACT_TOLERANCE` or the
+step budget runs out, so a colliding motion is never accepted.
+
+FCL tests mesh *surfaces*: a robot wholly inside a closed obstacle mesh is not
+in collision (OMPL.app behaves the same). Motions from a valid state cannot get
+there without crossing a surface.
+"""
+
+from __future__ import annotations
+
+import math
+
+import fcl
+import numpy as np
+
+from .shapes import Shape
+
+__all__ = ["RigidWorld", "STATE_DIMENSIONS", "interpolate", "CONTACT_TOLERANCE", "MAX_ADVANCE_STEPS"]
+
+STATE_DIMENSIONS = {"SE2": 3, "SE3": 7, "R3": 3}
+#: Clearance [m, relative to the world's size] at or below which a motion counts as touching.
+CONTACT_TOLERANCE = 1e-9
+#: Most distance queries [-] per motion before it is refused (a motion grazing an obstacle).
+MAX_ADVANCE_STEPS = 100_000
+
+
+def interpolate(space: str, q0, q1, t) -> np.ndarray:
+    """OMPL's interpolation from ``q0`` to ``q1`` at fractions ``t`` (M,); returns (M, d).
+
+    SE(2): the angle moves along the shorter arc and is wrapped to [-pi, pi);
+    SE(3): the rotation is OMPL's slerp (shorter arc). ``t`` may be a scalar.
+    """
+    q0 = np.asarray(q0, dtype=float)
+    q1 = np.asarray(q1, dtype=float)
+    t = np.atleast_1d(np.asarray(t, dtype=float))[:, None]
+    if space == "R3":
+        return q0 + t * (q1 - q0)
+    if space == "SE2":
+        xy = q0[:2] + t * (q1[:2] - q0[:2])
+        theta = q0[2] + t[:, 0] * _angle_difference(q0[2], q1[2])
+        theta = (theta + math.pi) % (2 * math.pi) - math.pi
+        return np.column_stack([xy, theta])
+    xyz = q0[:3] + t * (q1[:3] - q0[:3])
+    a = q0[3:] / np.linalg.norm(q0[3:])
+    b = q1[3:] / np.linalg.norm(q1[3:])
+    dot = float(a @ b)
+    if dot < 0:
+        b, dot = -b, -dot
+    half = math.acos(min(dot, 1.0))
+    if half < 1e-12:
+        rot = np.repeat(a[None], len(t), axis=0)
+    else:
+        s = math.sin(half)
+        rot = (np.sin((1 - t) * half) * a + np.sin(t * half) * b) / s
+    return np.column_stack([xyz, rot])
+
+
+def rotation_angle(space: str, q0, q1) -> float:
+    """Angle [rad] the robot turns through on OMPL's motion q0 -> q1 (0 for R^3)."""
+    if space == "SE2":
+        return abs(_angle_difference(q0[2], q1[2]))
+    if space == "SE3":
+        a = np.asarray(q0[3:], float) / np.linalg.norm(q0[3:])
+        b = np.asarray(q1[3:], float) / np.linalg.norm(q1[3:])
+        return 2.0 * math.acos(min(abs(float(a @ b)), 1.0))
+    return 0.0
+
+
+def _angle_difference(a: float, b: float) -> float:
+    d = (float(b) - float(a)) % (2 * math.pi)
+    return d - 2 * math.pi if d > math.pi else d
+
+
+class RigidWorld:
+    """A rigid robot among fixed obstacles, for states of ``space``.
+
+    Parameters
+    ----------
+    space : {"SE2", "SE3", "R3"}
+    robot : Shape
+        In the robot's frame: its reference point (the state's position) is the origin.
+    obstacles : list of Shape
+        In the world frame.
+    bounds : (2, k) array_like [m]
+        Box for the robot's position, ``k`` = 2 for SE(2), 3 otherwise.
+    resolution : float, optional [m]
+        Spacing of the states sampled along a motion for clearances and
+        pictures (not for validity); default 1 % of the bounds' diagonal.
+    """
+
+    def __init__(self, space: str, robot: Shape, obstacles: list[Shape], bounds, resolution: float | None = None):
+        if space not in STATE_DIMENSIONS:
+            raise ValueError(f"space must be one of {', '.join(STATE_DIMENSIONS)}, got {space!r}")
+        self.space = space
+        self.dimension = STATE_DIMENSIONS[space]
+        self.robot_shape = robot
+        self.obstacle_shapes = list(obstacles)
+        self.bounds = np.asarray(bounds, dtype=float)
+        diagonal = float(np.linalg.norm(self.bounds[1] - self.bounds[0]))
+        self.resolution = float(resolution) if resolution else 0.01 * diagonal
+        self.reach = robot.reach()
+        self._tolerance = CONTACT_TOLERANCE * (1.0 + diagonal)
+        self._robot = robot.collision_object()
+        self._objects = [s.collision_object() for s in self.obstacle_shapes]
+        self._manager = fcl.DynamicAABBTreeCollisionManager()
+        if self._objects:
+            self._manager.registerObjects(self._objects)
+            self._manager.setup()
+
+    @classmethod
+    def from_scenario(cls, scenario) -> "RigidWorld":
+        """The world of a :class:`~kns_ompl.rigid_scenario.RigidScenario`."""
+        return cls(scenario.space, scenario.robot, list(scenario.obstacles), scenario.bounds,
+                   scenario.collision_resolution)
+
+    # --- single states -----------------------------------------------------------------
+    def in_bounds(self, q) -> bool:
+        k = self.bounds.shape[1]
+        p = np.asarray(q[:k], dtype=float)
+        return bool(np.all(p >= self.bounds[0]) and np.all(p <= self.bounds[1]))
+
+    def in_collision(self, q) -> bool:
+        """True when the robot at state ``q`` touches or overlaps an obstacle."""
+        if not self._objects:
+            return False
+        self._place(q)
+        data = fcl.CollisionData()
+        self._manager.collide(self._robot, data, fcl.defaultCollisionCallback)
+        return bool(data.result.is_collision)
+
+    def is_valid(self, q) -> bool:
+        """True when the robot's position is inside the bounds and the robot is collision-free."""
+        q = np.asarray(q, dtype=float)
+        return bool(np.isfinite(q).all()) and self.in_bounds(q) and not self.in_collision(q)
+
+    def clearance(self, q) -> float:
+        """FCL distance [m] from the robot at ``q`` to the nearest obstacle; 0 in contact, ``inf`` without obstacles.
+
+        FCL gives no penetration depth between meshes, so overlapping states
+        have clearance 0 (use :meth:`is_valid` to tell contact from overlap).
+        """
+        if not self._objects:
+            return math.inf
+        self._place(q)
+        data = fcl.DistanceData()
+        self._manager.distance(self._robot, data, fcl.defaultDistanceCallback)
+        return max(float(data.result.min_distance), 0.0)
+
+    def clearances(self, states) -> np.ndarray:
+        """:meth:`clearance` of each row of ``states`` (M, d); (M,) [m]."""
+        return np.array([self.clearance(q) for q in np.asarray(states, dtype=float)], dtype=float)
+
+    def states_valid(self, states) -> np.ndarray:
+        """:meth:`is_valid` of each row of ``states`` (M, d); (M,) bool."""
+        return np.array([self.is_valid(q) for q in np.asarray(states, dtype=float)], dtype=bool)
+
+    # --- motions -------------------------------------------------------------------------
+    def motion_valid(self, q0, q1) -> bool:
+        """True when OMPL's motion q0 -> q1 is collision-free and stays in bounds (conservative advancement)."""
+        q0 = np.asarray(q0, dtype=float)
+        q1 = np.asarray(q1, dtype=float)
+        if not (self.is_valid(q0) and self.is_valid(q1)):
+            return False
+        if not self._objects:
+            return True  # the bounds are a box: convex in position
+        k = 2 if self.space == "SE2" else 3
+        speed = float(np.linalg.norm(q1[:k] - q0[:k])) + self.reach * rotation_angle(self.space, q0, q1)
+        if speed == 0.0:
+            return True
+        t = 0.0
+        for _ in range(MAX_ADVANCE_STEPS):
+            d = self.clearance(interpolate(self.space, q0, q1, t)[0])
+            if d <= self._tolerance:
+                return False
+            t += d / speed
+            if t >= 1.0:
+                return True
+        return False
+
+    def path_valid(self, path) -> bool:
+        """True when every state and every motion of ``path`` (N, d) is valid."""
+        path = np.asarray(path, dtype=float)
+        if len(path) == 0:
+            return False
+        if len(path) == 1:
+            return self.is_valid(path[0])
+        return all(self.motion_valid(a, b) for a, b in zip(path[:-1], path[1:]))
+
+    def sample_path(self, path, resolution: float | None = None) -> np.ndarray:
+        """States along ``path`` (N, d) with positions at most ``resolution`` [m] apart and turns of at
+        most ``resolution / reach`` [rad]; both ends of every motion included; (M, d)."""
+        path = np.asarray(path, dtype=float)
+        if len(path) < 2:
+            return path.copy()
+        step = resolution or self.resolution
+        k = 2 if self.space == "SE2" else 3
+        out = [path[:1]]
+        for a, b in zip(path[:-1], path[1:]):
+            sweep = float(np.linalg.norm(b[:k] - a[:k])) + self.reach * rotation_angle(self.space, a, b)
+            n = max(1, math.ceil(sweep / step))
+            out.append(interpolate(self.space, a, b, np.linspace(0.0, 1.0, n + 1)[1:]))
+        return np.vstack(out)
+
+    def min_clearance(self, path, resolution: float | None = None) -> float:
+        """Least :meth:`clearance` [m] over :meth:`sample_path` of ``path``."""
+        states = self.sample_path(path, resolution)
+        return float(self.clearances(states).min()) if len(states) else math.inf
+
+    def robot_triangles(self, q):
+        """The robot's surface at state ``q`` (for pictures): a :class:`~kns_ompl.meshes.TriangleMesh`."""
+        rotation, translation = self.pose(q)
+        return self.robot_shape.triangles().transformed(rotation, translation)
+
+    # --- poses ---------------------------------------------------------------------------
+    def pose(self, q) -> tuple[np.ndarray, np.ndarray]:
+        """Rotation (3, 3) and translation (3,) [m] of the robot's frame at state ``q``."""
+        q = np.asarray(q, dtype=float)
+        if self.space == "SE2":
+            c, s = math.cos(q[2]), math.sin(q[2])
+            return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]), np.array([q[0], q[1], 0.0])
+        if self.space == "SE3":
+            from .shapes import quaternion_matrix
+
+            return quaternion_matrix(q[3:]), q[:3].copy()
+        return np.eye(3), q[:3].copy()
+
+    def _place(self, q) -> None:
+        q = np.asarray(q, dtype=float)
+        if self.space == "SE2":
+            c, s = math.cos(q[2]), math.sin(q[2])
+            self._robot.setTransform(fcl.Transform(np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]),
+                                                   np.array([q[0], q[1], 0.0])))
+        elif self.space == "SE3":
+            w = q[3:] / np.linalg.norm(q[3:])
+            self._robot.setTransform(fcl.Transform(np.array([w[3], w[0], w[1], w[2]]), q[:3].copy()))
+        else:
+            self._robot.setTransform(fcl.Transform(q[:3].copy()))
