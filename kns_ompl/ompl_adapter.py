@@ -104,9 +104,22 @@ class OmplProblem:
     def space(self) -> ob.StateSpace:
         return self.setup.getStateSpace()
 
+    @property
+    def space_name(self) -> str:
+        """``"R2"``, or ``"SE2"``, ``"SE3"``, ``"R3"`` for rigid-body scenarios."""
+        return getattr(self.scenario, "space", "R2")
+
     def solution_array(self) -> np.ndarray:
-        """The current solution path as an (N, 2) array [m]."""
-        return path_to_array(self.setup.getSolutionPath())
+        """The current solution path as an (N, d) array: (N, 2) [m] in R^2, OMPL.app's state rows otherwise."""
+        return self.path_array(self.setup.getSolutionPath())
+
+    def path_array(self, path: og.PathGeometric) -> np.ndarray:
+        """``path`` as an (N, d) array of this problem's states."""
+        if self.space_name == "R2":
+            return path_to_array(path)
+        from ._rigid_adapter import rigid_path_to_array
+
+        return rigid_path_to_array(self.space_name, path)
 
 
 def make_space(bounds) -> ob.RealVectorStateSpace:
@@ -124,11 +137,16 @@ def make_space(bounds) -> ob.RealVectorStateSpace:
 def make_problem(scenario: Scenario, world: World | None = None) -> OmplProblem:
     """Build the OMPL ``SimpleSetup`` for ``scenario``.
 
-    The state space is R^2 within the scenario bounds; validity is the FCL
+    A rigid-body scenario (``space`` SE2, SE3 or R3) gets
+    :func:`kns_ompl._rigid_adapter.make_rigid_problem`. Otherwise the state space is R^2 within the scenario bounds; validity is the FCL
     world; OMPL's motion-checking resolution is set so that consecutive checked
     states are at most ``world.resolution`` metres apart; the goal region is a
     disc of ``scenario.goal_tolerance`` around the goal.
     """
+    if getattr(scenario, "space", "R2") != "R2":  # SE2, SE3, R3: rigid bodies
+        from ._rigid_adapter import make_rigid_problem
+
+        return make_rigid_problem(scenario, world)
     world = world or World.from_scenario(scenario)
     space = make_space(scenario.bounds)
     setup = og.SimpleSetup(space)

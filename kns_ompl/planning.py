@@ -12,11 +12,22 @@ import time
 import numpy as np
 from ompl import base as ob
 
-from .ompl_adapter import OmplProblem, make_problem, path_to_array, seed_ompl
+from .ompl_adapter import OmplProblem, make_problem, seed_ompl
 from .planners import make_planner
 from .scenario import Scenario, load_scenario
 
-__all__ = ["PlanResult", "solve", "plan"]
+__all__ = ["PlanResult", "solve", "plan", "default_planner"]
+
+DEFAULT_PLANNER = "grid-apf"          # the paper's planner, for R^2 scenarios
+DEFAULT_RIGID_PLANNER = "rrtconnect"  # rigid bodies without an OMPL.app [planner] list
+
+
+def default_planner(scenario) -> str:
+    """``grid-apf`` in R^2; for rigid bodies the first planner of an OMPL.app file, else ``rrtconnect``."""
+    if getattr(scenario, "space", "R2") == "R2":
+        return DEFAULT_PLANNER
+    planners = getattr(scenario, "planners", ())
+    return planners[0][0] if planners else DEFAULT_RIGID_PLANNER
 
 
 @dataclasses.dataclass
@@ -43,6 +54,7 @@ class PlanResult:
     time: float
     planner_name: str = ""
     approximate_gap: float = 0.0
+    space: str = "R2"
 
     @property
     def solved(self) -> bool:
@@ -50,7 +62,10 @@ class PlanResult:
 
     @property
     def length(self) -> float:
-        return float(np.hypot(*np.diff(self.path, axis=0).T).sum()) if len(self.path) > 1 else 0.0
+        """Length [m] of the path of the position (x, y, and z in SE(3) and R^3)."""
+        k = 2 if self.space in ("R2", "SE2") else 3
+        steps = np.diff(self.path[:, :k], axis=0)
+        return float(np.sqrt((steps ** 2).sum(axis=1)).sum()) if len(self.path) > 1 else 0.0
 
 
 def solve(problem: OmplProblem, planner: str, params: dict | None = None, time_limit: float = 5.0) -> PlanResult:
@@ -69,21 +84,26 @@ def solve(problem: OmplProblem, planner: str, params: dict | None = None, time_l
     elapsed = time.perf_counter() - t0
     kind = status.getStatus()
     has_path = kind in (ob.PlannerStatus.EXACT_SOLUTION, ob.PlannerStatus.APPROXIMATE_SOLUTION)
-    path = path_to_array(setup.getSolutionPath()) if has_path else np.zeros((0, 2))
+    space = problem.space_name
+    path = problem.solution_array() if has_path else np.zeros((0, 2 if space == "R2" else problem.world.dimension))
     pdef = setup.getProblemDefinition()
     gap = float(pdef.getSolutionDifference()) if kind == ob.PlannerStatus.APPROXIMATE_SOLUTION else 0.0
     return PlanResult(
         scenario=problem.scenario.name, planner=planner, status=status.asString(),
         exact=kind == ob.PlannerStatus.EXACT_SOLUTION, path=path, time=elapsed,
-        planner_name=instance.getName(), approximate_gap=gap,
+        planner_name=instance.getName(), approximate_gap=gap, space=space,
     )
 
 
-def plan(scenario: str | Scenario, planner: str = "grid-apf", params: dict | None = None,
+def plan(scenario: str | Scenario, planner: str | None = None, params: dict | None = None,
          time_limit: float = 5.0, seed: int | None = None) -> tuple[PlanResult, OmplProblem]:
-    """Load ``scenario`` (name, path or :class:`Scenario`), set it up for OMPL and plan once."""
+    """Load ``scenario`` (name, path or scenario), set it up for OMPL and plan once.
+
+    ``planner`` None: :func:`default_planner` of the scenario.
+    """
     if seed is not None:
         seed_ompl(seed)
-    sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+    sc = load_scenario(scenario)
+    planner = planner or default_planner(sc)
     problem = make_problem(sc)
     return solve(problem, planner, params, time_limit), problem

@@ -67,9 +67,10 @@ def add_planning_arguments(p, plot_help: str = "draw obstacles, start, goal and 
     """The options shared by commands that plan once: scenario, planner, params, time, seed, plot."""
     from ..planners import planner_names
 
-    p.add_argument("scenario", help="built-in scenario name or path to a .toml file")
-    p.add_argument("--planner", default="grid-apf", type=str.lower, choices=planner_names(), metavar="NAME",
-                   help=f"planner (default grid-apf): {', '.join(planner_names())}")
+    p.add_argument("scenario", help="built-in scenario name, path to a .toml file or an OMPL.app .cfg")
+    p.add_argument("--planner", default=None, type=str.lower, choices=planner_names(), metavar="NAME",
+                   help="planner (default grid-apf in R2; for SE2/SE3 the .cfg's first planner, else rrtconnect): "
+                        f"{', '.join(planner_names())}")
     p.add_argument("--param", action="append", metavar="NAME=VALUE",
                    help="planner parameter, repeatable (e.g. --param range=2.0)")
     p.add_argument("--time", type=float, default=5.0, metavar="SECONDS", help="planning time limit (default 5)")

@@ -25,23 +25,28 @@ def run(args) -> int:
     result, problem = plan(args.scenario, args.planner, params, args.time, args.seed)
     world = problem.world
     valid = bool(result.solved and world.path_valid(result.path))
-    clearance = min_clearance(result.path, world.clearances, world.resolution) if result.solved else None
+    rigid = problem.space_name != "R2"
+    clearance = None
+    if result.solved:
+        clearance = world.min_clearance(result.path) if rigid else min_clearance(result.path, world.clearances,
+                                                                                  world.resolution)
     record = {
-        "scenario": result.scenario, "planner": args.planner, "planner_name": result.planner_name,
+        "scenario": result.scenario, "planner": result.planner, "planner_name": result.planner_name,
         "status": result.status, "exact": result.exact, "length": result.length,
         "waypoints": int(len(result.path)), "valid": valid, "min_clearance": clearance,
         "time_ms": result.time * 1e3, "path": result.path.tolist(),
     }
     if plot_file is not None and result.solved:
         from ..plots import plot_paths
+        from ..rigid_plots import plot_rigid_paths
 
-        plot_paths(problem.scenario, {args.planner: result.path}, plot_file,
+        (plot_rigid_paths if rigid else plot_paths)(problem.scenario, {result.planner: result.path}, plot_file,
                    title=f"{result.scenario}: {result.planner_name} ({result.status})")
     if args.json:
         print_json(record)
     else:
         print(f"scenario   {record['scenario']}")
-        print(f"planner    {args.planner} ({result.planner_name})")
+        print(f"planner    {result.planner} ({result.planner_name})")
         print(f"status     {record['status']}")
         print(f"length     {record['length']:.2f} m")
         print(f"waypoints  {record['waypoints']}")
@@ -53,6 +58,6 @@ def run(args) -> int:
         if plot_file is not None and result.solved:
             print(f"plot       {plot_file}")
     if not result.exact:
-        print(no_exact_solution_message("plan", result, args.planner, args.time), file=sys.stderr)
+        print(no_exact_solution_message("plan", result, result.planner, args.time), file=sys.stderr)
         return 1
     return 0

@@ -54,7 +54,7 @@ def run(args) -> int:
     specs = [("none", {})] + [s for s in parse_spec_list(args.post or [DEFAULT_POST]) if s != ("none", {})]
     result, problem = plan(args.scenario, args.planner, params, args.time, args.seed)
     if not result.solved:
-        print(no_exact_solution_message("simplify", result, args.planner, args.time), file=sys.stderr)
+        print(no_exact_solution_message("simplify", result, result.planner, args.time), file=sys.stderr)
         return 1
     checker = PathChecker.from_problem(problem)
     warm_up()  # compiled kernels load before the timed runs
@@ -65,7 +65,7 @@ def run(args) -> int:
         path = apply(name, result.path, checker, **given)
         elapsed = time.perf_counter() - t0
         row = {"post": label, "name": name, "params": get(name).resolve(given),
-               "scenario": result.scenario, "planner": args.planner}
+               "scenario": result.scenario, "planner": result.planner}
         row.update(evaluate(path, problem.world))
         row.update(time_ms=elapsed * 1e3, path=path.tolist())
         rows.append(row)
@@ -78,13 +78,13 @@ def run(args) -> int:
     if args.json:
         print_json(rows)
     else:
-        print(f"scenario {result.scenario}  planner {args.planner} ({result.planner_name})  "
+        print(f"scenario {result.scenario}  planner {result.planner} ({result.planner_name})  "
               f"status {result.status}  planning {result.time * 1e3:.1f} ms")
         _print_table(rows)
         if plot_file is not None:
             print(f"plot {plot_file}")
     if not result.exact:
-        print(no_exact_solution_message("simplify", result, args.planner, args.time), file=sys.stderr)
+        print(no_exact_solution_message("simplify", result, result.planner, args.time), file=sys.stderr)
         return 1
     return 0
 

@@ -65,6 +65,8 @@ _NOT_PARAMS = {"setup", "setName", "setProblemDefinition"}
 def make_planner(name: str, si: ob.SpaceInformation, **params) -> ob.Planner:
     """Planner ``name`` on ``si`` with ``params`` applied; :class:`ConfigError` on a bad name or parameter."""
     key, cls = _lookup(name)
+    if hasattr(cls, "check_space"):
+        cls.check_space(si)
     planner = cls(si)
     for param, value in params.items():
         setter = getattr(planner, _setter_name(param), None)

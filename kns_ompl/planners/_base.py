@@ -44,6 +44,15 @@ class PotentialFieldPlanner(ob.Planner):
             setattr(cls, "set" + _camel(pname), _setter(pname))
             setattr(cls, "get" + _camel(pname), _getter(pname))
 
+    @classmethod
+    def check_space(cls, si: ob.SpaceInformation) -> None:
+        """Raise :class:`ConfigError` unless ``si``'s space is R^2 (the potential models are planar)."""
+        space = si.getStateSpace()
+        if not (isinstance(space, ob.RealVectorStateSpace) and space.getDimension() == 2):
+            raise ConfigError(f"planner {cls.NAME} plans for a disc robot in R^2 only; this problem's state space "
+                              f"is {space.getName()} (dimension {space.getDimension()}): use an OMPL planner "
+                              "such as rrtconnect, prm or bitstar")
+
     # --- parameters ------------------------------------------------------------------
     def getParameters(self) -> dict:  # noqa: N802 - OMPL naming
         """Current parameter values, ``{name: value}``."""
