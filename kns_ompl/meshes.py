@@ -106,7 +106,7 @@ def up_axis(path: str | Path) -> str:
     return match.group(1).decode() if match else "Y_UP"
 
 
-def load_mesh(path: str | Path, field: str = "mesh") -> TriangleMesh:
+def load_mesh(path: str | Path, field: str = "mesh", source: str | None = None) -> TriangleMesh:
     """The triangles of mesh file ``path`` in OMPL.app's world frame (see the module notes).
 
     Parameters
@@ -114,6 +114,8 @@ def load_mesh(path: str | Path, field: str = "mesh") -> TriangleMesh:
     path : str or Path
     field : str
         Names the field in error messages (e.g. ``"robot"`` or ``"obstacles[2].file"``).
+    source : str, optional
+        The file naming the mesh (scenario or ``.cfg``), first in error messages.
 
     Raises
     ------
@@ -122,30 +124,38 @@ def load_mesh(path: str | Path, field: str = "mesh") -> TriangleMesh:
         naming the file and ``field``.
     """
     p = Path(path)
+    where = f"{source}: {field}: mesh {path}" if source else f"{path}: {field}"
     try:
         stat = p.resolve().stat()
     except OSError as exc:
-        raise ScenarioError(f"{path}: {field}: cannot read the mesh file: {exc.strerror or exc}") from None
+        raise ScenarioError(f"{where}: cannot read the mesh file: {exc.strerror or exc}") from None
     if not p.is_file():
-        raise ScenarioError(f"{path}: {field}: not a file")
+        raise ScenarioError(f"{where}: not a file")
     if p.suffix.lower() not in MESH_SUFFIXES:
-        raise ScenarioError(f"{path}: {field}: unsupported mesh type {p.suffix or '(none)'!r}; "
+        raise ScenarioError(f"{where}: unsupported mesh type {p.suffix or '(none)'!r}; "
                             f"use one of {', '.join(MESH_SUFFIXES)}")
-    return _load_cached(str(p.resolve()), stat.st_size, stat.st_mtime_ns, field)
+    try:
+        return _load_cached(str(p.resolve()), stat.st_size, stat.st_mtime_ns)
+    except _MeshProblem as exc:
+        raise ScenarioError(f"{where}: {exc}") from None
+
+
+class _MeshProblem(Exception):
+    """Why a mesh file cannot be used (the caller adds file and field)."""
 
 
 @functools.lru_cache(maxsize=64)
-def _load_cached(path: str, size: int, mtime_ns: int, field: str) -> TriangleMesh:
+def _load_cached(path: str, size: int, mtime_ns: int) -> TriangleMesh:
     import trimesh
 
     if size == 0:
-        raise ScenarioError(f"{path}: {field}: the mesh file is empty")
+        raise _MeshProblem("the mesh file is empty")
     try:
         scene = trimesh.load(path, force="scene")
         axis = up_axis(path)
     except Exception as exc:  # trimesh and pycollada raise many types for broken files
         reason = " ".join(str(exc).split())[:200] or type(exc).__name__
-        raise ScenarioError(f"{path}: {field}: cannot read the mesh: {reason}") from None
+        raise _MeshProblem(f"cannot read the mesh: {reason}") from None
     vertices, faces, count = [], [], 0
     for node in scene.graph.nodes_geometry:
         matrix, name = scene.graph[node]
@@ -158,10 +168,10 @@ def _load_cached(path: str, size: int, mtime_ns: int, field: str) -> TriangleMes
         faces.append(np.asarray(tri, dtype=np.int64) + count)
         count += len(v)
     if not faces:
-        raise ScenarioError(f"{path}: {field}: the mesh has no triangles")
+        raise _MeshProblem("the mesh has no triangles")
     v = np.vstack(vertices) @ UP_AXIS_TO_Y_UP[axis].T
     if not np.isfinite(v).all():
-        raise ScenarioError(f"{path}: {field}: the mesh has non-finite vertex coordinates")
+        raise _MeshProblem("the mesh has non-finite vertex coordinates")
     mesh = TriangleMesh(v, np.vstack(faces), path)
     mesh.vertices.setflags(write=False)
     mesh.faces.setflags(write=False)

@@ -109,7 +109,7 @@ def load_cfg(path: str | Path) -> RigidScenario:
         if not problem.get(key, "").strip():
             raise ScenarioError(f"{source}: [problem].{key}: missing (a mesh file)")
         file = Path(problem[key].strip())
-        return load_mesh(file if file.is_absolute() else path.parent / file, f"[problem].{key}")
+        return load_mesh(file if file.is_absolute() else path.parent / file, f"[problem].{key}", source)
 
     robot = Shape(kind="mesh", mesh=mesh("robot").centred())
     world = Shape(kind="mesh", mesh=mesh("world"))

@@ -206,7 +206,7 @@ def read_shape(r: Reader, item: dict, where: str, space: str, base: Path, robot:
         return Shape(kind="polygon", points=points, **({"height": height} if height else {}), **pose)
     field = f"{where}.file"
     file = Path(r.string(item, "file", where))
-    mesh = load_mesh(file if file.is_absolute() else base / file, field)
+    mesh = load_mesh(file if file.is_absolute() else base / file, field, r.source)
     if robot:
         mesh = mesh.centred()
     if pose:

@@ -1,0 +1,150 @@
+"""Write the generated rigid-body problems the rigid benchmark configs (and the tests) run.
+
+    python benchmarks/rigid/make_problems.py [OUT_DIR]     # default: benchmarks/rigid/generated
+
+Writes, with trimesh, OMPL.app-style problems (meshes + ``.cfg``):
+
+- ``maze_planar.cfg``: an SE(2) maze. Walls 2 m high in a 20 m x 20 m square
+  (``maze_env.dae``, written ``Z_UP`` as OMPL.app's files are), a 1.6 m x 0.6 m
+  box robot (``car_robot.stl``);
+- ``window_3d.cfg``: an SE(3) room split by a wall with a 3 m x 3 m window
+  (``window_env.dae``) and a 2.0 m x 0.5 m x 0.5 m box robot (``bar_robot.stl``)
+  that must turn to pass it.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+
+WALL_HEIGHT = 2.0   # [m] maze walls, z in [0, WALL_HEIGHT]
+WALL = 0.4          # [m] wall thickness
+
+MAZE_WALLS = [      # (xmin, ymin, xmax, ymax) [m]
+    (-10.0, -10.0, 10.0, -10.0 + WALL), (-10.0, 10.0 - WALL, 10.0, 10.0),
+    (-10.0, -10.0, -10.0 + WALL, 10.0), (10.0 - WALL, -10.0, 10.0, 10.0),
+    (-4.0, -10.0, -4.0 + WALL, 5.0), (3.0, -5.0, 3.0 + WALL, 10.0), (-4.0, -1.0, 0.5, -1.0 + WALL),
+]
+WINDOW_WALLS = [    # (min xyz, max xyz) [m]: the wall x in [-0.25, 0.25] minus the window |y|, |z| < 1.5
+    ((-0.25, -10.0, -10.0), (0.25, -1.5, 10.0)), ((-0.25, 1.5, -10.0), (0.25, 10.0, 10.0)),
+    ((-0.25, -1.5, -10.0), (0.25, 1.5, -1.5)), ((-0.25, -1.5, 1.5), (0.25, 1.5, 10.0)),
+]
+
+MAZE_CFG = """[problem]
+name = maze_planar
+robot = car_robot.stl
+world = maze_env.dae
+start.x = -7.0
+start.y = -7.0
+start.theta = 0.0
+goal.x = 7.0
+goal.y = 7.0
+goal.theta = 1.5707963267949
+volume.min.x = -10.0
+volume.min.y = -10.0
+volume.max.x = 10.0
+volume.max.y = 10.0
+
+[benchmark]
+time_limit = 10.0
+mem_limit = 1000.0
+run_count = 5
+
+[planner]
+rrtconnect=
+prm=
+bitstar=
+"""
+
+WINDOW_CFG = """[problem]
+name = window_3d
+robot = bar_robot.stl
+world = window_env.dae
+start.x = -5.0
+start.y = 0.0
+start.z = 0.0
+start.theta = 1.5707963267949
+start.axis.x = 0
+start.axis.y = 0
+start.axis.z = 1
+goal.x = 5.0
+goal.y = 0.0
+goal.z = 0.0
+goal.theta = 1.5707963267949
+goal.axis.x = 0
+goal.axis.y = 1
+goal.axis.z = 0
+volume.min.x = -8.0
+volume.min.y = -8.0
+volume.min.z = -8.0
+volume.max.x = 8.0
+volume.max.y = 8.0
+volume.max.z = 8.0
+
+[benchmark]
+time_limit = 10.0
+mem_limit = 1000.0
+run_count = 5
+
+[planner]
+rrtconnect=
+prm=
+bitstar=
+"""
+
+
+def box_mesh(lo, hi):
+    """A trimesh box spanning ``lo``..``hi`` (3,) [m]."""
+    import trimesh
+
+    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    return trimesh.creation.box(extents=hi - lo, transform=trimesh.transformations.translation_matrix((lo + hi) / 2))
+
+
+def write_dae(mesh, path: Path, up_axis: str = "Y_UP", matrix=None) -> Path:
+    """Write ``mesh`` as COLLADA with ``<up_axis>`` ``up_axis`` and, optionally, a node ``<matrix>`` (4, 4)."""
+    text = mesh.export(file_type="dae").decode()
+    text = text.replace("<up_axis>Y_UP</up_axis>", f"<up_axis>{up_axis}</up_axis>")
+    if matrix is not None:
+        values = " ".join(repr(float(v)) for v in np.asarray(matrix, float).ravel())
+        text = text.replace('<node id="node0" name="node0">', f'<node id="node0" name="node0"><matrix>{values}</matrix>', 1)
+    path.write_text(text)
+    return path
+
+
+def maze_planar(out: Path) -> Path:
+    """Write the SE(2) maze problem into ``out``; returns its ``.cfg``."""
+    import trimesh
+
+    env = trimesh.util.concatenate([box_mesh((x0, y0, 0.0), (x1, y1, WALL_HEIGHT)) for x0, y0, x1, y1 in MAZE_WALLS])
+    # stored Z_UP as OMPL.app's meshes: file (x, y, z) = world (x, -z, y), which the loader maps back
+    env.vertices = env.vertices[:, [0, 2, 1]] * np.array([1.0, -1.0, 1.0])
+    write_dae(env, out / "maze_env.dae", up_axis="Z_UP")
+    box_mesh((0.0, 0.0, 0.5), (1.6, 0.6, 1.5)).export(out / "car_robot.stl")
+    (out / "maze_planar.cfg").write_text(MAZE_CFG)
+    return out / "maze_planar.cfg"
+
+
+def window_3d(out: Path) -> Path:
+    """Write the SE(3) window problem into ``out``; returns its ``.cfg``."""
+    import trimesh
+
+    env = trimesh.util.concatenate([box_mesh(lo, hi) for lo, hi in WINDOW_WALLS])
+    write_dae(env, out / "window_env.dae")
+    box_mesh((-1.0, -0.25, -0.25), (1.0, 0.25, 0.25)).export(out / "bar_robot.stl")
+    (out / "window_3d.cfg").write_text(WINDOW_CFG)
+    return out / "window_3d.cfg"
+
+
+def main(argv: list[str]) -> int:
+    out = Path(argv[0]) if argv else Path(__file__).resolve().parent / "generated"
+    out.mkdir(parents=True, exist_ok=True)
+    for cfg in (maze_planar(out), window_3d(out)):
+        print(cfg)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
