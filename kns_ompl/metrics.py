@@ -694,8 +694,14 @@ def path_measures(
     risk_distance: float = RISK_DISTANCE,
     safe_distance: float = SAFE_DISTANCE,
     exact_min: Callable[[np.ndarray, np.ndarray], float] | None = None,
+    sampled: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> dict:
     """All measures of one path, sampling clearance once.
+
+    ``sampled = (points (M, d), clearances (M,))``, optional, gives the samples
+    and their clearances instead of ``sample_path`` and ``clearance_fn`` (e.g.
+    the positions of a rigid body's sampled states and its FCL clearances
+    there, which depend on its orientation too).
 
     ``exact_min(points, clearance) -> float``, optional, recomputes the
     minimum clearance over the samples when ``clearance_fn`` is a fast
@@ -718,8 +724,11 @@ def path_measures(
     v = _positive(speed, "speed")
     dr = _positive(risk_distance, "risk_distance")
     ds = _positive(safe_distance, "safe_distance")
-    pts = sample_path(p, resolution)
-    c = _eval_clearance(pts, clearance_fn)
+    if sampled is None:
+        pts = sample_path(p, resolution)
+        c = _eval_clearance(pts, clearance_fn)
+    else:
+        pts, c = (np.asarray(a, dtype=float) for a in sampled)
     weights = _arc_weights(pts)
     kappa = menger_curvatures(p)
     cmin = float(c.min()) if c.size else float("inf")

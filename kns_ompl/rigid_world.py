@@ -162,6 +162,31 @@ class RigidWorld:
         self._manager.distance(self._robot, data, fcl.defaultDistanceCallback)
         return max(float(data.result.min_distance), 0.0)
 
+    @property
+    def obstacle_count(self) -> int:
+        return len(self._objects)
+
+    def nearest_obstacle_points(self, q, max_distance: float = math.inf):
+        """Per obstacle within ``max_distance`` [m] of the robot at ``q``: its nearest point and the distance.
+
+        Returns
+        -------
+        points : (k, 3) ndarray [m]
+            Nearest point of each such obstacle (world frame).
+        distances : (k,) ndarray [m]
+            FCL distance robot to obstacle (0 when touching or overlapping).
+        """
+        self._place(q)
+        request = fcl.DistanceRequest(enable_nearest_points=True)
+        points, distances = [], []
+        for obj in self._objects:
+            result = fcl.DistanceResult()
+            d = fcl.distance(self._robot, obj, request, result)
+            if d <= max_distance:
+                points.append(np.asarray(result.nearest_points[1], dtype=float))
+                distances.append(max(float(d), 0.0))
+        return np.array(points, dtype=float).reshape(-1, 3), np.array(distances, dtype=float)
+
     def clearances(self, states) -> np.ndarray:
         """:meth:`clearance` of each row of ``states`` (M, d); (M,) [m]."""
         return np.array([self.clearance(q) for q in np.asarray(states, dtype=float)], dtype=float)

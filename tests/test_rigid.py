@@ -185,3 +185,18 @@ def test_default_planner_of_a_cfg_is_its_first(problems):
         from kns_ompl.planners import make_planner
 
         make_planner("grid-apf", make_problem(load_scenario(problems["SE3"])).si)
+
+
+def test_continuous_apf_steers_a_sphere_in_r3(run_cli, tmp_path):
+    toml = tmp_path / "r3.toml"
+    toml.write_text('space = "R3"\nstart = [0, 0, 0]\ngoal = [14, 0.5, 0.3]\nbounds = [[-5, -5, -5], [20, 5, 5]]\n'
+                    'robot = { type = "sphere", radius = 0.3 }\nobstacles = [ { type = "sphere", center = [5, 1.2, 0],'
+                    ' radius = 1.0 }, { type = "box", size = [1, 1, 1], center = [7.5, -2, 0] } ]\n')
+    code, out, err = run_cli("plan", toml, "--planner", "apf", "--param", "eta=1", "--json")
+    record = json.loads(out)
+    assert code == 0 and record["valid"] is True and record["path"][-1] == [14.0, 0.5, 0.3]
+    assert 14.0 < record["length"] < 15.0 and record["min_clearance"] > 0.5
+    # the repulsion is felt: the path bends away from the sphere at y = 1.2
+    assert min(y for x, y, z in record["path"] if 4 < x < 6) < 0.2
+    code, _, err = run_cli("plan", toml, "--planner", "grid-apf")
+    assert code == 2 and "R^2 only" in err

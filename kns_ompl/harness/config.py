@@ -138,7 +138,7 @@ class BenchmarkConfig:
 
 
 def load_config(path) -> BenchmarkConfig:
-    """Read and validate a benchmark config file (``.toml``, ``.yaml``/``.yml``).
+    """Read and validate a benchmark config file (``.toml``, ``.yaml``/``.yml``, or an OMPL.app ``.cfg``).
 
     Scenario files are resolved relative to the config file's folder.
 
@@ -148,6 +148,10 @@ def load_config(path) -> BenchmarkConfig:
         One line ``"<file>: <field>: <problem>"``.
     """
     path = Path(path)
+    if path.suffix.lower() == ".cfg":  # an OMPL.app problem file
+        from ._cfg import config_from_cfg
+
+        return config_from_cfg(path)
     data = load_toml_or_yaml(path, ConfigError)
     return config_from_dict(data, source=str(path), base_dir=path.parent, default_name=path.stem)
 

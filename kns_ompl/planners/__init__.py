@@ -74,7 +74,12 @@ def make_planner(name: str, si: ob.SpaceInformation, **params) -> ob.Planner:
             raise ConfigError(f"planner {key}: unknown parameter {param!r}; "
                               f"valid: {', '.join(planner_parameters(key))}")
         try:
-            setter(value)
+            try:
+                setter(value)
+            except TypeError:
+                if isinstance(value, bool) or value not in (0, 1):
+                    raise
+                setter(bool(value))  # 0/1 for a boolean parameter, as OMPL's ParamSet reads it
         except ConfigError:
             raise
         except (TypeError, ValueError):

@@ -49,7 +49,7 @@ class PotentialFieldPlanner(ob.Planner):
         """Raise :class:`ConfigError` unless ``si``'s space is R^2 (the potential models are planar)."""
         space = si.getStateSpace()
         if not (isinstance(space, ob.RealVectorStateSpace) and space.getDimension() == 2):
-            raise ConfigError(f"planner {cls.NAME} plans for a disc robot in R^2 only; this problem's state space "
+            raise ConfigError(f"planner {cls.NAME} plans for a disc robot in R^2 only (apf: also a sphere in R^3); this problem's state space "
                               f"is {space.getName()} (dimension {space.getDimension()}): use an OMPL planner "
                               "such as rrtconnect, prm or bitstar")
 
@@ -82,7 +82,9 @@ class PotentialFieldPlanner(ob.Planner):
         pdef = self.getProblemDefinition()
         si = self._si
         dim = si.getStateDimension()
-        if dim != 2:  # the potential models are planar
+        try:
+            self.check_space(si)
+        except ConfigError:
             return ob.PlannerStatus(ob.PlannerStatus.ABORT)
         start_state = self.getPlannerInputStates().nextStart()
         if start_state is None:

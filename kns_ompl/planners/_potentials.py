@@ -234,13 +234,18 @@ def _next_allowed(pmap, ix, iy, motions, step_allowed):
 
 
 def attractive_force(q, goal, kp: float) -> np.ndarray:
-    """Minus the gradient of the cone 0.5 * kp * |q - goal|: magnitude 0.5 * kp towards the goal, (2,).
+    """Minus the gradient of the cone 0.5 * kp * |q - goal|: magnitude 0.5 * kp towards the goal, (d,).
 
-    Zero at the goal itself.
+    ``q``, ``goal`` (d,) [m], d = 2 or 3. Zero at the goal itself.
     """
     diff = np.asarray(goal, float) - np.asarray(q, float)
-    norm = float(np.hypot(diff[0], diff[1]))
-    return 0.5 * kp * diff / norm if norm > 0 else np.zeros(2)
+    norm = float(_norms(diff))
+    return 0.5 * kp * diff / norm if norm > 0 else np.zeros(len(diff))
+
+
+def _norms(v: np.ndarray) -> np.ndarray:
+    """Euclidean norms over the last axis (``np.hypot`` in the plane, as before, for identical 2-D values)."""
+    return np.hypot(v[..., 0], v[..., 1]) if v.shape[-1] == 2 else np.linalg.norm(v, axis=-1)
 
 
 def repulsive_force(q, obstacle_points, distances, eta: float, influence: float, min_distance: float) -> np.ndarray:
@@ -248,18 +253,18 @@ def repulsive_force(q, obstacle_points, distances, eta: float, influence: float,
 
     Each contributes eta * (1/d - 1/rho) / d^2 along (q - its nearest point).
 
-    ``obstacle_points`` (k, 2) are the nearest obstacle points [m],
-    ``distances`` (k,) the robot-to-obstacle distances [m] (clamped at
-    ``min_distance``). Returns (2,).
+    ``q`` (d,) [m], d = 2 or 3; ``obstacle_points`` (k, d) are the nearest
+    obstacle points [m], ``distances`` (k,) the robot-to-obstacle distances
+    [m] (clamped at ``min_distance``). Returns (d,).
     """
     q = np.asarray(q, float)
-    pts = np.asarray(obstacle_points, float).reshape(-1, 2)
+    pts = np.asarray(obstacle_points, float).reshape(-1, len(q))
     d = np.maximum(np.asarray(distances, float), min_distance)
     near = d <= influence
     if not near.any():
-        return np.zeros(2)
+        return np.zeros(len(q))
     away = q - pts[near]
-    norm = np.hypot(away[:, 0], away[:, 1])
+    norm = _norms(away)
     away = np.divide(away, norm[:, None], out=np.zeros_like(away), where=norm[:, None] > 0)
     mag = eta * (1.0 / d[near] - 1.0 / influence) / d[near] ** 2
     return (mag[:, None] * away).sum(axis=0)

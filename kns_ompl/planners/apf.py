@@ -44,7 +44,8 @@ class ContinuousAPF(PotentialFieldPlanner):
     Parameters
     ----------
     si : ompl.base.SpaceInformation
-        A 2-D real-vector space.
+        A 2-D real-vector space, or a 3-D one whose validity checker's world
+        is a :class:`~kns_ompl.rigid_world.RigidWorld` with a sphere robot.
     world : kns_ompl.collision.World, optional
         Obstacles for the repulsive force; by default the validity checker's
         world. Without either, the planner only feels the attraction (it still
@@ -66,8 +67,18 @@ class ContinuousAPF(PotentialFieldPlanner):
     def __init__(self, si: ob.SpaceInformation, world: World | None = None, name: str | None = None):
         super().__init__(si, world, name)
 
+    @classmethod
+    def check_space(cls, si: ob.SpaceInformation) -> None:
+        """R^2, or R^3 with a sphere robot (FCL gives the distances and nearest points in 3-D)."""
+        space = si.getStateSpace()
+        world = getattr(si.getStateValidityChecker(), "world", None)
+        if isinstance(space, ob.RealVectorStateSpace) and space.getDimension() == 3 \
+                and getattr(getattr(world, "robot_shape", None), "kind", None) == "sphere":
+            return
+        super().check_space(si)
+
     def force(self, q, goal) -> np.ndarray:
-        """Total force F_att + F_rep at ``q`` (2,)."""
+        """Total force F_att + F_rep at ``q`` (d,)."""
         v = self._values
         f = pot.attractive_force(q, goal, v["kp"])
         world = self.world()
@@ -81,17 +92,17 @@ class ContinuousAPF(PotentialFieldPlanner):
         step = v["step_size"]
         p = np.asarray(start, float)
         waypoints = [p]
-        best_history = [float(np.hypot(*(goal - p)))]
+        best_history = [float(pot._norms(goal - p))]
         for _ in range(int(v["max_steps"])):
             if ptc():
                 return np.array(waypoints), "stopped"
-            to_goal = float(np.hypot(*(goal - p)))
+            to_goal = float(pot._norms(goal - p))
             if to_goal < step:
                 if to_goal > 0 and self.motion_valid(p, goal):
                     waypoints.append(np.asarray(goal, float))
                 return np.array(waypoints), "reached"
             f = self.force(p, goal)
-            norm = float(np.hypot(*f))
+            norm = float(pot._norms(f))
             if not np.isfinite(norm) or norm < 1e-12:
                 return np.array(waypoints), "local minimum"
             nxt = p + step * f / norm
@@ -99,7 +110,7 @@ class ContinuousAPF(PotentialFieldPlanner):
                 return np.array(waypoints), "blocked"
             p = nxt
             waypoints.append(p)
-            best_history.append(min(best_history[-1], float(np.hypot(*(goal - p)))))
+            best_history.append(min(best_history[-1], float(pot._norms(goal - p))))
             window = int(v["stall_steps"])
             if len(best_history) > window and best_history[-window - 1] - best_history[-1] < v["progress"]:
                 return np.array(waypoints), "local minimum"

@@ -9,7 +9,7 @@ from __future__ import annotations
 from ..collision import World
 from ..metrics import path_measures
 
-__all__ = ["evaluate"]
+__all__ = ["evaluate", "evaluate_rigid"]
 
 
 def evaluate(path, world: World) -> dict:
@@ -42,6 +42,29 @@ def evaluate(path, world: World) -> dict:
     PathError
         Wrong shape or a NaN/infinite coordinate.
     """
+    if getattr(world, "space", "R2") != "R2":
+        return evaluate_rigid(path, world)
     measures = path_measures(path, world.planar_clearances, world.resolution, exact_min=world.min_clearance)
     measures["valid"] = bool(measures["waypoints"] > 0 and world.path_valid(path))
+    return measures
+
+
+def evaluate_rigid(path, world) -> dict:
+    """:func:`evaluate` of a rigid-body path: state rows ``path`` (N, d) in a :class:`~kns_ompl.rigid_world.RigidWorld`.
+
+    The geometric measures (length [m], turns, curvature, jerk) are those of
+    the path of the robot's position (x, y; and z in SE(3)/R^3). The
+    clearances are FCL distances of the whole robot at the states of
+    :meth:`RigidWorld.sample_path` (position steps and turns within the
+    world's resolution); ``valid`` is :meth:`RigidWorld.path_valid` (every
+    state and every motion, conservative advancement).
+    """
+    from ..ompl_adapter import as_waypoints
+
+    path = as_waypoints(path, world.dimension)
+    k = 2 if world.space == "SE2" else 3
+    states = world.sample_path(path)
+    measures = path_measures(path[:, :k], None, world.resolution,
+                             sampled=(states[:, :k], world.clearances(states)))
+    measures["valid"] = bool(len(path) > 0 and world.path_valid(path))
     return measures

@@ -1,0 +1,80 @@
+"""``kns-ompl bench PROBLEM.cfg``: an OMPL.app problem file as a benchmark config.
+
+The ``.cfg``'s problem is the one experiment; its ``[benchmark]`` section gives
+``runs`` (``run_count``), ``time_limit`` [s] and ``memory_limit``
+(``mem_limit``, [MB]); its ``[planner]`` section the planners (``NAME.name``
+as the label, other ``NAME.KEY`` as parameters; ``rrtconnect`` when it lists
+none that OMPL's Python bindings have). Every registered built-in
+post-processor runs on every raw path (:data:`CFG_POSTPROCESSORS`). OMPL.app's
+defaults fill what the file leaves out (:data:`OMPLAPP_DEFAULTS`).
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from ..errors import ConfigError, ScenarioError
+
+__all__ = ["config_from_cfg", "CFG_POSTPROCESSORS", "OMPLAPP_DEFAULTS"]
+
+#: Post-processors a ``.cfg`` benchmark applies to every raw path.
+CFG_POSTPROCESSORS = ("kns", "kns-safe", "rdp", "ompl-reduce", "ompl-shortcut", "ompl-rope", "ompl-max",
+                      "ompl-bspline")
+#: OMPL.app's benchmark defaults (``ompl_benchmark``): 10 s, 1000 MB, 100 runs.
+OMPLAPP_DEFAULTS = {"time_limit": 10.0, "mem_limit": 1000.0, "run_count": 100}
+
+
+def config_from_cfg(path: str | Path, seed: int | None = None):
+    """The :class:`~kns_ompl.harness.config.BenchmarkConfig` of an OMPL.app problem file.
+
+    Raises
+    ------
+    ConfigError
+        The problem file is invalid (the message names the file and the field).
+    """
+    from ..omplapp import load_cfg
+    from .config import config_from_dict
+
+    path = Path(path)
+    try:
+        scenario = load_cfg(path)
+    except ScenarioError as exc:
+        raise ConfigError(str(exc)) from None
+    settings = {**OMPLAPP_DEFAULTS, **scenario.benchmark}
+    planners, seen = [], {}
+    for name, params in scenario.planners or (("rrtconnect", {}),):
+        params = dict(params)
+        label = _label(params.pop("name", "") or _ompl_name(name))
+        seen[label] = seen.get(label, 0) + 1
+        planners.append({"name": name, "label": label if seen[label] == 1 else f"{label}_{seen[label]}",
+                         "params": params})
+    skipped = ", ".join(scenario.unsupported_planners)
+    data = {
+        "name": re.sub(r"[^A-Za-z0-9_.+-]", "_", scenario.name),
+        "description": f"OMPL.app problem {path.name}" + (f"; skipped (not in OMPL's Python bindings): {skipped}"
+                                                           if skipped else ""),
+        "scenarios": [{"scenario": str(path.resolve()), "label": re.sub(r"[^A-Za-z0-9_.+-]", "_", scenario.name)}],
+        "planners": planners,
+        "postprocessors": list(CFG_POSTPROCESSORS),
+        "runs": int(settings["run_count"]),
+        "time_limit": float(settings["time_limit"]),
+        "memory_limit": float(settings["mem_limit"]),
+    }
+    if seed is not None:
+        data["seed"] = seed
+    return config_from_dict(data, source=str(path), base_dir=path.parent, default_name=path.stem)
+
+
+def _ompl_name(name: str) -> str:
+    from ompl import geometric as og
+
+    for attr in dir(og):
+        if attr.lower() == name:
+            return attr
+    return name
+
+
+def _label(text: str) -> str:
+    """An OMPL.app label (``RRT*prune``) as a benchmark planner label (``RRTstarprune``)."""
+    return re.sub(r"[^A-Za-z0-9_.+-]", "_", text.replace("*", "star")) or "planner"
