@@ -14,7 +14,8 @@ advancement: at fraction ``t`` the robot is ``d`` away from every obstacle, and
 no robot point moves faster than ``|dp| + reach * |dphi|`` per unit of ``t``
 (``reach``: the robot's largest distance from its reference point), so the
 motion is free up to ``t + d / speed``. A motion is accepted only when this
-covers it; it is refused when ``d`` falls to :data:`CONTACT_TOLERANCE` or the
+covers it (states sampled at the world's resolution are tested for collision
+first, which refutes most colliding motions cheaply); it is refused when ``d`` falls to :data:`CONTACT_TOLERANCE` or the
 step budget runs out, so a colliding motion is never accepted.
 
 FCL tests mesh *surfaces*: a robot wholly inside a closed obstacle mesh is not
@@ -208,6 +209,10 @@ class RigidWorld:
         speed = float(np.linalg.norm(q1[:k] - q0[:k])) + self.reach * rotation_angle(self.space, q0, q1)
         if speed == 0.0:
             return True
+        # cheap refutation first: a colliding state at the sampling resolution rejects the motion
+        n = math.ceil(speed / self.resolution)
+        if n > 1 and any(self.in_collision(q) for q in interpolate(self.space, q0, q1, np.arange(1, n) / n)):
+            return False
         t = 0.0
         for _ in range(MAX_ADVANCE_STEPS):
             d = self.clearance(interpolate(self.space, q0, q1, t)[0])
