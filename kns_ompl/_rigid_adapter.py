@@ -3,8 +3,10 @@
 - :func:`make_rigid_problem`: a :class:`~kns_ompl.rigid_scenario.RigidScenario`
   -> ``og.SimpleSetup`` on ``SE2StateSpace`` / ``SE3StateSpace`` /
   ``RealVectorStateSpace(3)`` with the scenario's position bounds, an FCL
-  validity checker with real clearance, the conservative motion validator
-  of :class:`~kns_ompl.rigid_world.RigidWorld`, start and goal.
+  validity checker with real clearance, an
+  :class:`~kns_ompl.motion_validator.ExactMotionValidator` asking
+  :meth:`RigidWorld.motion_valid` (conservative: never accepts a colliding
+  motion), start and goal.
 - :func:`rigid_state_to_array` / :func:`rigid_array_to_state`: states <-> the
   arrays of OMPL.app's path files (``x y theta``, ``x y z qx qy qz qw``).
 
@@ -20,9 +22,10 @@ import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 
+from .motion_validator import ExactMotionValidator
 from .rigid_world import STATE_DIMENSIONS, RigidWorld
 
-__all__ = ["RigidStateValidityChecker", "RigidMotionValidator", "make_rigid_problem", "make_rigid_space",
+__all__ = ["RigidStateValidityChecker", "make_rigid_problem", "make_rigid_space",
            "rigid_state_to_array", "rigid_array_to_state", "rigid_path_to_array"]
 
 
@@ -91,40 +94,12 @@ class RigidStateValidityChecker(ob.StateValidityChecker):
         return self.world.clearance(rigid_state_to_array(self._space, state))
 
 
-class RigidMotionValidator(ob.MotionValidator):
-    """``checkMotion``: :meth:`RigidWorld.motion_valid` of the whole motion (never accepts a colliding one)."""
-
-    def __init__(self, si: ob.SpaceInformation, world: RigidWorld):
-        super().__init__(si)
-        self.world = world
-        self._space = world.space
-        self._valid = 0
-        self._invalid = 0
-
-    def checkMotion(self, s1, s2) -> bool:  # noqa: N802 - OMPL's name
-        ok = self.world.motion_valid(rigid_state_to_array(self._space, s1), rigid_state_to_array(self._space, s2))
-        if ok:
-            self._valid += 1
-        else:
-            self._invalid += 1
-        return ok
-
-    def getValidMotionCount(self) -> int:  # noqa: N802 - OMPL's name; the C++ counters stay 0
-        return self._valid
-
-    def getInvalidMotionCount(self) -> int:  # noqa: N802
-        return self._invalid
-
-    def getCheckedMotionCount(self) -> int:  # noqa: N802
-        return self._valid + self._invalid
-
-
 def make_rigid_problem(scenario, world: RigidWorld | None = None):
     """The ``OmplProblem`` of a rigid-body scenario (see the module notes).
 
     OMPL's state-checking resolution is set to ``world.resolution`` of the
     space's extent (used by OMPL's own interpolation-based code only; motions
-    go through :class:`RigidMotionValidator`).
+    go through the motion validator).
     """
     from .ompl_adapter import OmplProblem
 
@@ -134,12 +109,10 @@ def make_rigid_problem(scenario, world: RigidWorld | None = None):
     si = setup.getSpaceInformation()
     checker = RigidStateValidityChecker(si, world)
     setup.setStateValidityChecker(checker)
-    validator = RigidMotionValidator(si, world)
+    validator = ExactMotionValidator(si, world, lambda state: rigid_state_to_array(scenario.space, state))
     si.setMotionValidator(validator)
     si.setStateValidityCheckingResolution(min(0.5, world.resolution / space.getMaximumExtent()))
     to_state = lambda q: rigid_array_to_state(scenario.space, space, q)  # noqa: E731
     setup.setStartAndGoalStates(to_state(scenario.start), to_state(scenario.goal), scenario.goal_tolerance)
     setup.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
-    problem = OmplProblem(scenario, world, setup, checker)
-    problem.motion_validator = validator
-    return problem
+    return OmplProblem(scenario, world, setup, checker, validator)

@@ -223,6 +223,11 @@ class RigidWorld:
                 return True
         return False
 
+    def motions_valid(self, q0, q1) -> np.ndarray:
+        """:meth:`motion_valid` of each row pair of ``q0``, ``q1`` (M, d); (M,) bool."""
+        return np.array([self.motion_valid(a, b) for a, b in zip(np.asarray(q0, float), np.asarray(q1, float))],
+                        dtype=bool)
+
     def path_valid(self, path) -> bool:
         """True when every state and every motion of ``path`` (N, d) is valid."""
         path = np.asarray(path, dtype=float)
@@ -231,6 +236,17 @@ class RigidWorld:
         if len(path) == 1:
             return self.is_valid(path[0])
         return all(self.motion_valid(a, b) for a, b in zip(path[:-1], path[1:]))
+
+    def path_check(self, path) -> tuple[bool, float]:
+        """:meth:`path_valid` and :meth:`min_clearance` of ``path`` (N, d); ``(False, inf)`` for no states.
+
+        Unlike the planar world's exact swept-disc value, the clearance is the
+        least over the states of :meth:`sample_path` (at the world's resolution).
+        """
+        path = np.asarray(path, dtype=float)
+        if not len(path):
+            return False, math.inf
+        return self.path_valid(path), self.min_clearance(path)
 
     def sample_path(self, path, resolution: float | None = None) -> np.ndarray:
         """States along ``path`` (N, d) with positions at most ``resolution`` [m] apart and turns of at

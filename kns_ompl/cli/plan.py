@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import sys
 
-from ..metrics import min_clearance
 from ..planning import plan
 from ._common import (add_planning_arguments, check_output_file, check_time_limit, no_exact_solution_message,
                       parse_assignments, print_json)
@@ -23,13 +22,7 @@ def run(args) -> int:
     plot_file = check_output_file(args.plot)
     params = parse_assignments(args.param)
     result, problem = plan(args.scenario, args.planner, params, args.time, args.seed)
-    world = problem.world
-    valid = bool(result.solved and world.path_valid(result.path))
-    rigid = problem.space_name != "R2"
-    clearance = None
-    if result.solved:
-        clearance = world.min_clearance(result.path) if rigid else min_clearance(result.path, world.clearances,
-                                                                                  world.resolution)
+    valid, clearance = problem.world.path_check(result.path) if result.solved else (False, None)
     record = {
         "scenario": result.scenario, "planner": result.planner, "planner_name": result.planner_name,
         "status": result.status, "exact": result.exact, "length": result.length,
@@ -40,8 +33,9 @@ def run(args) -> int:
         from ..plots import plot_paths
         from ..rigid_plots import plot_rigid_paths
 
-        (plot_rigid_paths if rigid else plot_paths)(problem.scenario, {result.planner: result.path}, plot_file,
-                   title=f"{result.scenario}: {result.planner_name} ({result.status})")
+        draw = plot_paths if problem.space_name == "R2" else plot_rigid_paths
+        draw(problem.scenario, {result.planner: result.path}, plot_file,
+             title=f"{result.scenario}: {result.planner_name} ({result.status})")
     if args.json:
         print_json(record)
     else:
