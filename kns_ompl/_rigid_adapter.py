@@ -26,7 +26,7 @@ from .motion_validator import ExactMotionValidator
 from .rigid_world import STATE_DIMENSIONS, RigidWorld
 
 __all__ = ["RigidStateValidityChecker", "make_rigid_problem", "make_rigid_space",
-           "rigid_state_to_array", "rigid_array_to_state", "rigid_path_to_array"]
+           "rigid_state_to_array", "rigid_array_to_state", "rigid_path_to_array", "rigid_array_to_path"]
 
 
 def make_rigid_space(space: str, bounds) -> ob.StateSpace:
@@ -77,6 +77,17 @@ def rigid_path_to_array(space: str, path: og.PathGeometric) -> np.ndarray:
     for i in range(len(out)):
         out[i] = rigid_state_to_array(space, path.getState(i))
     return out
+
+
+def rigid_array_to_path(space: str, si: ob.SpaceInformation, states) -> og.PathGeometric:
+    """A new ``PathGeometric`` on ``si`` through the state rows ``states`` (N, d)."""
+    from .ompl_adapter import as_waypoints
+
+    path = og.PathGeometric(si)
+    state_space = si.getStateSpace()
+    for q in as_waypoints(states, STATE_DIMENSIONS[space]):
+        path.append(rigid_array_to_state(space, state_space, q))
+    return path
 
 
 class RigidStateValidityChecker(ob.StateValidityChecker):

@@ -93,8 +93,20 @@ class RigidScenario:
 
     @property
     def robot_radius(self) -> float:
-        """Radius [m] of a sphere/disc robot (for the continuous APF); ``nan`` for other robots."""
-        return self.robot.radius if self.robot.kind in ("sphere", "disc") else math.nan
+        """Radius [m] of a sphere robot; for other robots of their bounding sphere about the reference point."""
+        return self.robot.radius if self.robot.kind in ("sphere", "disc") else self.robot.reach()
+
+    def fingerprint(self) -> list:
+        """Plain data that changes whenever the problem does (for a benchmark's resume key)."""
+        import hashlib
+
+        digest = hashlib.sha256()
+        for shape in (self.robot, *self.obstacles):
+            tri = shape.triangles()
+            digest.update(np.ascontiguousarray(tri.vertices, dtype=float).tobytes())
+            digest.update(np.ascontiguousarray(tri.faces, dtype=np.int64).tobytes())
+        return [self.space, self.start.tolist(), self.goal.tolist(), self.bounds.tolist(), digest.hexdigest(),
+                self.goal_tolerance, self.collision_resolution, self.planner_params]
 
     def params_for(self, planner: str) -> dict:
         return dict(self.planner_params.get(planner, {}))

@@ -45,7 +45,7 @@ def register(sub) -> None:
 
 def run(args) -> int:
     from ..planning import plan
-    from ..postprocess import PathChecker, apply, format_spec, get, parse_spec_list, warm_up
+    from ..postprocess import PathChecker, apply_to_problem, format_spec, get, parse_spec_list, warm_up
     from ..postprocess.evaluate import evaluate
 
     check_time_limit(args.time)
@@ -62,7 +62,7 @@ def run(args) -> int:
     for name, given in specs:
         label = format_spec(name, given)
         t0 = time.perf_counter()
-        path = apply(name, result.path, checker, **given)
+        path = apply_to_problem(problem, name, result.path, checker, **given)
         elapsed = time.perf_counter() - t0
         row = {"post": label, "name": name, "params": get(name).resolve(given),
                "scenario": result.scenario, "planner": result.planner}
@@ -72,8 +72,10 @@ def run(args) -> int:
         paths[label] = path
     if plot_file is not None:
         from ..plots import plot_paths
+        from ..rigid_plots import plot_rigid_paths
 
-        plot_paths(problem.scenario, paths, plot_file,
+        draw = plot_paths if problem.space_name == "R2" else plot_rigid_paths
+        draw(problem.scenario, paths, plot_file,
                    title=f"{result.scenario}: {result.planner_name} + post-processors")
     if args.json:
         print_json(rows)

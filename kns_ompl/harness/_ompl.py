@@ -161,7 +161,7 @@ def plan_run(problem: OmplProblem, planner: ob.Planner, time_limit: float, memor
         return props, None, error
     pdef = setup.getProblemDefinition()
     path = setup.getSolutionPath()
-    waypoints = path_to_array(path, si.getStateDimension())
+    waypoints = problem.path_array(path)
     world = problem.world
     # clearance() on the array: the same states and values as OMPL's per-state callbacks
     props.update({

@@ -90,8 +90,9 @@ def _fingerprint(config: BenchmarkConfig, name: str, scenario) -> str:
     s = scenario
     data = {
         "version": PROPERTIES_VERSION, "experiment": name,
-        "scenario": [s.start.tolist(), s.goal.tolist(), s.bounds.tolist(), s.robot_radius, s.discs.tolist(),
-                     s.boxes.tolist(), s.goal_tolerance, s.collision_resolution, s.planner_params],
+        "scenario": s.fingerprint() if hasattr(s, "fingerprint") else [  # rigid-body scenarios: their own
+            s.start.tolist(), s.goal.tolist(), s.bounds.tolist(), s.robot_radius, s.discs.tolist(),
+            s.boxes.tolist(), s.goal_tolerance, s.collision_resolution, s.planner_params],
         "planners": [(p.name, p.label, p.params) for p in config.planners],
         "postprocessors": [(p.name, p.label, p.resolved) for p in config.postprocessors],
         "runs": config.runs, "time_limit": config.time_limit, "memory_limit": config.memory_limit,

@@ -182,7 +182,7 @@ def run_task(task: Task) -> dict:
             seed_ompl(derive_seed(task.seed, spec.label))
             try:
                 t0 = time.perf_counter()
-                out = postprocess.apply(spec.name, raw, checker, **spec.params)
+                out = postprocess.apply_to_problem(problem, spec.name, raw, checker, **spec.params)
                 elapsed = time.perf_counter() - t0
                 measures = evaluate(out, problem.world)
             except Exception as exc:  # a failing post-processor leaves its properties empty

@@ -38,13 +38,14 @@ import numpy as np
 from ..errors import ConfigError
 from ._checker import PathChecker
 from ._path import ArrayPath, StatePath, as_selection, run_on_array
+from ._problem import apply_to_problem
 from ._registry import ENTRY_POINT_GROUP, Param, PostProcessor, get, names, register
 
 __all__ = [
     "PathChecker", "Param", "PostProcessor", "register", "get", "names", "apply", "parse_spec",
     "parse_spec_list", "format_spec", "process_path", "warm_up", "ENTRY_POINT_GROUP",
     "postprocess_solution", "PostProcessedPlanner", "wrapped_allocator", "StatePath", "ArrayPath",
-    "process_states",
+    "process_states", "apply_to_problem",
 ]
 
 
