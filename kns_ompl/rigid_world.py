@@ -25,6 +25,7 @@ there without crossing a surface.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import fcl
@@ -83,6 +84,24 @@ def rotation_angle(space: str, q0, q1) -> float:
     return 0.0
 
 
+@functools.lru_cache(maxsize=256)
+def _bisection_order(n: int) -> np.ndarray:
+    """``1 .. n - 1`` midpoints first (n/2, then n/4 and 3n/4, ...), as OMPL's discrete motion check orders them."""
+    order, seen, intervals = [], set(), [(0, n)]
+    while intervals:
+        following = []
+        for lo, hi in intervals:
+            if hi - lo < 2:
+                continue
+            mid = (lo + hi) // 2
+            if mid not in seen:
+                seen.add(mid)
+                order.append(mid)
+            following += [(lo, mid), (mid, hi)]
+        intervals = following
+    return np.array(order, dtype=float)
+
+
 def _angle_difference(a: float, b: float) -> float:
     d = (float(b) - float(a)) % (2 * math.pi)
     return d - 2 * math.pi if d > math.pi else d
@@ -118,6 +137,9 @@ class RigidWorld:
         self.reach = robot.reach()
         self._tolerance = CONTACT_TOLERANCE * (1.0 + diagonal)
         self._robot = robot.collision_object()
+        self._xyz = np.zeros(3)
+        self._rotation = np.eye(3)
+        self._quaternion = np.array([1.0, 0.0, 0.0, 0.0])  # (w, x, y, z), FCL's order
         self._objects = [s.collision_object() for s in self.obstacle_shapes]
         self._manager = fcl.DynamicAABBTreeCollisionManager()
         if self._objects:
@@ -211,8 +233,10 @@ class RigidWorld:
             return True
         # cheap refutation first: a colliding state at the sampling resolution rejects the motion
         n = math.ceil(speed / self.resolution)
-        if n > 1 and any(self.in_collision(q) for q in interpolate(self.space, q0, q1, np.arange(1, n) / n)):
-            return False
+        if n > 1:
+            states = interpolate(self.space, q0, q1, _bisection_order(n) / n)
+            if any(self.in_collision(q) for q in states):
+                return False
         t = 0.0
         for _ in range(MAX_ADVANCE_STEPS):
             d = self.clearance(interpolate(self.space, q0, q1, t)[0])
@@ -287,13 +311,26 @@ class RigidWorld:
         return np.eye(3), q[:3].copy()
 
     def _place(self, q) -> None:
-        q = np.asarray(q, dtype=float)
+        """Move the robot to state ``q`` (buffers reused: this runs for every query)."""
+        robot, xyz = self._robot, self._xyz
         if self.space == "SE2":
             c, s = math.cos(q[2]), math.sin(q[2])
-            self._robot.setTransform(fcl.Transform(np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]),
-                                                   np.array([q[0], q[1], 0.0])))
-        elif self.space == "SE3":
-            w = q[3:] / np.linalg.norm(q[3:])
-            self._robot.setTransform(fcl.Transform(np.array([w[3], w[0], w[1], w[2]]), q[:3].copy()))
+            rot = self._rotation
+            rot[0, 0] = c
+            rot[0, 1] = -s
+            rot[1, 0] = s
+            rot[1, 1] = c
+            robot.setRotation(rot)
+            xyz[0] = q[0]
+            xyz[1] = q[1]
         else:
-            self._robot.setTransform(fcl.Transform(q[:3].copy()))
+            if self.space == "SE3":
+                x, y, z, w = q[3], q[4], q[5], q[6]
+                norm = math.sqrt(x * x + y * y + z * z + w * w)
+                quat = self._quaternion
+                quat[0], quat[1], quat[2], quat[3] = w / norm, x / norm, y / norm, z / norm
+                robot.setQuatRotation(quat)
+            xyz[0] = q[0]
+            xyz[1] = q[1]
+            xyz[2] = q[2]
+        robot.setTranslation(xyz)

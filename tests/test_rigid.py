@@ -14,7 +14,7 @@ import trimesh
 
 from kns_ompl.errors import ConfigError, ScenarioError
 from kns_ompl.meshes import load_mesh
-from kns_ompl.rigid_world import RigidWorld, interpolate
+from kns_ompl.rigid_world import RigidWorld, interpolate, rotation_angle
 from kns_ompl.scenario import load_scenario
 
 _SPEC = importlib.util.spec_from_file_location(
@@ -35,9 +35,11 @@ def densely_valid(cfg: Path, path: np.ndarray, step: float = 0.02) -> bool:
     world = RigidWorld.from_scenario(scenario)
     robot = fcl.CollisionObject(scenario.robot.mesh.bvh())
     env = fcl.CollisionObject(scenario.obstacles[0].mesh.bvh())
+    k = 2 if scenario.space == "SE2" else 3
+    reach = float(np.linalg.norm(scenario.robot.mesh.vertices, axis=1).max())
     for a, b in zip(path[:-1], path[1:]):
-        sweep = np.linalg.norm(b[:3 if scenario.space == "SE3" else 2] - a[:3 if scenario.space == "SE3" else 2])
-        n = max(2, math.ceil((sweep + 2.0 * math.pi) / step))
+        sweep = np.linalg.norm(b[:k] - a[:k]) + reach * rotation_angle(scenario.space, a, b)
+        n = max(2, math.ceil(sweep / step) + 1)  # no robot point moves more than ``step`` between states
         for q in interpolate(scenario.space, a, b, np.linspace(0, 1, n)):
             rotation, translation = world.pose(q)
             robot.setTransform(fcl.Transform(rotation, translation))
@@ -200,3 +202,68 @@ def test_continuous_apf_steers_a_sphere_in_r3(run_cli, tmp_path):
     assert min(y for x, y, z in record["path"] if 4 < x < 6) < 0.2
     code, _, err = run_cli("plan", toml, "--planner", "grid-apf")
     assert code == 2 and "R^2 only" in err
+
+
+ALL_POSTS = "kns,kns-safe,rdp,ompl-reduce,ompl-shortcut,ompl-rope,ompl-max,ompl-bspline"
+VALID_BY_DESIGN = {"none", "kns-safe", "ompl-reduce", "ompl-shortcut", "ompl-rope", "ompl-max", "ompl-bspline"}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("space", ["SE2", "SE3"])
+def test_simplify_with_every_postprocessor(run_cli, tmp_path, problems, space):
+    png = tmp_path / "s.png"
+    code, out, err = run_cli("simplify", problems[space], "--planner", "rrtconnect", "--seed", "1", "--time", "20",
+                             "--post", ALL_POSTS, "--json", "--plot", png)
+    assert code == 0, err
+    rows = {row["post"]: row for row in json.loads(out)}
+    assert set(rows) == {"none", *ALL_POSTS.split(",")}
+    for post, row in rows.items():
+        path = np.array(row["path"])
+        assert path.shape[1] == (3 if space == "SE2" else 7)
+        assert np.allclose(path[0], rows["none"]["path"][0]) and np.allclose(path[-1], rows["none"]["path"][-1])
+        dense = densely_valid(problems[space], path)
+        assert row["valid"] == dense or (dense and not row["valid"])  # the checker never accepts a collision
+        if post in VALID_BY_DESIGN:
+            assert row["valid"] and dense, post
+    assert rows["kns-safe"]["length"] <= rows["none"]["length"] + 1e-9
+    assert rows["kns-safe"]["waypoints"] <= rows["none"]["waypoints"]
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def _bench_rows(db: Path) -> list[dict]:
+    import sqlite3
+
+    with sqlite3.connect(db) as con:
+        con.row_factory = sqlite3.Row
+        return [dict(r) for r in con.execute("SELECT * FROM runs")]
+
+
+@pytest.mark.slow
+def test_bench_a_cfg_5_runs_every_postprocessor(run_cli, tmp_path, problems):
+    cfg = tmp_path / "window.cfg"
+    for mesh in ("window_env.dae", "bar_robot.stl"):
+        (tmp_path / mesh).write_bytes((problems["SE3"].parent / mesh).read_bytes())
+    text = problems["SE3"].read_text().replace("time_limit = 10.0", "time_limit = 5.0")
+    cfg.write_text(text.split("[planner]")[0] + "[planner]\nrrtconnect=\nest=\n")
+    code, out, err = run_cli("bench", cfg, "--out", tmp_path / "out")
+    assert code == 0, err
+    assert "skipped" in err and "est" in err
+    rows = _bench_rows(tmp_path / "out" / "benchmark.db")
+    assert len(rows) == 5 and all(r["solved"] == 1 and r["correct_solution"] == 1 for r in rows)
+    for post in VALID_BY_DESIGN - {"none"}:
+        column = post.replace("-", "_")
+        assert all(r[f"{column}_valid"] == 1 for r in rows), post
+        assert all(r[f"{column}_length"] <= r["none_length"] + 1e-6 for r in rows if post != "ompl-bspline"), post
+    assert (tmp_path / "out" / "window_3d-1.log").read_text().count("geometric_RRTConnect") >= 1
+
+
+@pytest.mark.slow
+def test_cfg_as_a_scenario_of_a_bench_config(run_cli, tmp_path, problems):
+    config = tmp_path / "b.toml"
+    config.write_text(f'runs = 5\ntime_limit = 5.0\nscenarios = ["{problems["SE2"]}"]\nplanners = ["rrtconnect"]\n'
+                      'postprocessors = ["kns-safe", "rdp", "ompl-shortcut"]\n')
+    code, out, err = run_cli("bench", config, "--out", tmp_path / "out")
+    assert code == 0, err
+    rows = _bench_rows(tmp_path / "out" / "benchmark.db")
+    assert len(rows) == 5 and all(r["correct_solution"] == 1 and r["kns_safe_valid"] == 1 for r in rows)
+    assert all(r["ompl_shortcut_valid"] == 1 and r["kns_safe_length"] <= r["none_length"] for r in rows)

@@ -43,6 +43,10 @@ def run(args) -> int:
     if out.exists() and not out.is_dir():
         raise ConfigError(f"--out {args.out!r} is a file, not a folder")
     config = load_config(args.config)
+    for label, scenario in config.scenarios:
+        if getattr(scenario, "unsupported_planners", ()):
+            print(f"kns-ompl bench: note: {label}: skipped planners that OMPL's Python bindings lack: "
+                  f"{', '.join(scenario.unsupported_planners)}", file=sys.stderr)
     try:
         with _quiet_dask(args.executor != "local"), make_executor(
                 args.executor, jobs=args.jobs, scheduler=args.scheduler, workers=args.workers,
