@@ -13,7 +13,7 @@ import numpy as np
 
 from .scenario import Scenario
 
-__all__ = ["draw_scenario", "draw_paths", "plot_paths", "new_figure", "save_figure"]
+__all__ = ["draw_scenario", "draw_paths", "plot_paths", "new_figure", "save_figure", "draw_frame"]
 
 PATH_STYLES = ["-", "--", "-.", ":"]
 
@@ -54,15 +54,20 @@ def draw_scenario(ax, scenario: Scenario, show_grown: bool = True) -> None:
         if show_grown and r > 0:
             ax.add_patch(FancyBboxPatch((x0, y0), x1 - x0, y1 - y0, boxstyle=f"round,pad={r}", fill=False,
                                         ls="--", lw=0.6, edgecolor="0.5", zorder=2))
-    ax.plot(*scenario.start, marker="o", color="tab:green", ms=8, zorder=5, label="start")
-    ax.plot(*scenario.goal, marker="*", color="tab:red", ms=12, zorder=5, label="goal")
-    lo, hi = scenario.bounds
+    draw_frame(ax, scenario.start, scenario.goal, scenario.bounds)
+    ax.grid(True, lw=0.3, alpha=0.5)
+
+
+def draw_frame(ax, start, goal, bounds) -> None:
+    """Start (green) and goal (red) markers at ``(x, y)`` of ``start``/``goal``, limits ``bounds`` (2, >=2) [m]."""
+    ax.plot(*start[:2], marker="o", color="tab:green", ms=8, zorder=5, label="start")
+    ax.plot(*goal[:2], marker="*", color="tab:red", ms=12, zorder=5, label="goal")
+    lo, hi = bounds
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.grid(True, lw=0.3, alpha=0.5)
 
 
 def draw_paths(ax, paths: Mapping[str, np.ndarray], markers: bool = True) -> None:

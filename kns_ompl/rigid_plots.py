@@ -16,7 +16,7 @@ from typing import Mapping
 
 import numpy as np
 
-from .plots import PATH_STYLES, new_figure, save_figure
+from .plots import PATH_STYLES, draw_frame, new_figure, save_figure
 from .rigid_world import RigidWorld
 
 __all__ = ["plot_rigid_paths", "ROBOT_POSES_3D", "MAX_FOOTPRINTS", "MAX_PLOT_TRIANGLES"]
@@ -91,14 +91,7 @@ def _draw_top_view(ax, scenario, world, paths) -> None:
         length = float(np.linalg.norm(np.diff(path[:, :2], axis=0), axis=1).sum())
         ax.plot(path[:, 0], path[:, 1], PATH_STYLES[i % len(PATH_STYLES)], color=color, lw=1.5, marker=".",
                 ms=3, zorder=4, label=f"{label} ({length:.2f} m)")
-    ax.plot(*scenario.start[:2], marker="o", color="tab:green", ms=8, zorder=5, label="start")
-    ax.plot(*scenario.goal[:2], marker="*", color="tab:red", ms=12, zorder=5, label="goal")
-    lo, hi = scenario.bounds
-    ax.set_xlim(lo[0], hi[0])
-    ax.set_ylim(lo[1], hi[1])
-    ax.set_aspect("equal")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
+    draw_frame(ax, scenario.start, scenario.goal, scenario.bounds)
     ax.legend(loc="best", fontsize=8)
 
 

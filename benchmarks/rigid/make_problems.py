@@ -14,6 +14,7 @@ Writes, with trimesh, OMPL.app-style problems (meshes + ``.cfg``):
 
 from __future__ import annotations
 
+import math
 import sys
 from pathlib import Path
 
@@ -32,67 +33,23 @@ WINDOW_WALLS = [    # (min xyz, max xyz) [m]: the wall x in [-0.25, 0.25] minus 
     ((-0.25, -1.5, -10.0), (0.25, 1.5, -1.5)), ((-0.25, -1.5, 1.5), (0.25, 1.5, 10.0)),
 ]
 
-MAZE_CFG = """[problem]
-name = maze_planar
-robot = car_robot.stl
-world = maze_env.dae
-start.x = -7.0
-start.y = -7.0
-start.theta = 0.0
-goal.x = 7.0
-goal.y = 7.0
-goal.theta = 1.5707963267949
-volume.min.x = -10.0
-volume.min.y = -10.0
-volume.max.x = 10.0
-volume.max.y = 10.0
+BENCHMARK = {"time_limit": 10.0, "mem_limit": 1000.0, "run_count": 5}   # the .cfg's [benchmark]
+PLANNERS = ("rrtconnect", "prm", "bitstar")                              # the .cfg's [planner]
 
-[benchmark]
-time_limit = 10.0
-mem_limit = 1000.0
-run_count = 5
 
-[planner]
-rrtconnect=
-prm=
-bitstar=
-"""
-
-WINDOW_CFG = """[problem]
-name = window_3d
-robot = bar_robot.stl
-world = window_env.dae
-start.x = -5.0
-start.y = 0.0
-start.z = 0.0
-start.theta = 1.5707963267949
-start.axis.x = 0
-start.axis.y = 0
-start.axis.z = 1
-goal.x = 5.0
-goal.y = 0.0
-goal.z = 0.0
-goal.theta = 1.5707963267949
-goal.axis.x = 0
-goal.axis.y = 1
-goal.axis.z = 0
-volume.min.x = -8.0
-volume.min.y = -8.0
-volume.min.z = -8.0
-volume.max.x = 8.0
-volume.max.y = 8.0
-volume.max.z = 8.0
-
-[benchmark]
-time_limit = 10.0
-mem_limit = 1000.0
-run_count = 5
-
-[planner]
-rrtconnect=
-prm=
-bitstar=
-"""
+def cfg_text(name: str, robot: str, world: str, start, goal, volume) -> str:
+    """An OMPL.app problem file. ``start``/``goal``: (x, y, theta) or (x, y, z, theta, ax, ay, az);
+    ``volume``: (min corner, max corner) of the robot's position [m]."""
+    axes = "xyz"[:len(volume[0])]
+    keys = ["x", "y", "theta"] if len(start) == 3 else ["x", "y", "z", "theta", "axis.x", "axis.y", "axis.z"]
+    lines = ["[problem]", f"name = {name}", f"robot = {robot}", f"world = {world}"]
+    lines += [f"{end}.{key} = {value!r}" for end, pose in (("start", start), ("goal", goal))
+              for key, value in zip(keys, pose)]
+    lines += [f"volume.{side}.{a} = {corner[i]!r}" for side, corner in zip(("min", "max"), volume)
+              for i, a in enumerate(axes)]
+    lines += ["", "[benchmark]"] + [f"{k} = {v!r}" for k, v in BENCHMARK.items()]
+    lines += ["", "[planner]"] + [f"{p}=" for p in PLANNERS]
+    return "\n".join(lines) + "\n"
 
 
 def box_mesh(lo, hi):
@@ -123,7 +80,9 @@ def maze_planar(out: Path) -> Path:
     env.vertices = env.vertices[:, [0, 2, 1]] * np.array([1.0, -1.0, 1.0])
     write_dae(env, out / "maze_env.dae", up_axis="Z_UP")
     box_mesh((0.0, 0.0, 0.5), (1.6, 0.6, 1.5)).export(out / "car_robot.stl")
-    (out / "maze_planar.cfg").write_text(MAZE_CFG)
+    (out / "maze_planar.cfg").write_text(cfg_text(
+        "maze_planar", "car_robot.stl", "maze_env.dae", (-7.0, -7.0, 0.0), (7.0, 7.0, math.pi / 2),
+        ((-10.0, -10.0), (10.0, 10.0))))
     return out / "maze_planar.cfg"
 
 
@@ -134,7 +93,9 @@ def window_3d(out: Path) -> Path:
     env = trimesh.util.concatenate([box_mesh(lo, hi) for lo, hi in WINDOW_WALLS])
     write_dae(env, out / "window_env.dae")
     box_mesh((-1.0, -0.25, -0.25), (1.0, 0.25, 0.25)).export(out / "bar_robot.stl")
-    (out / "window_3d.cfg").write_text(WINDOW_CFG)
+    (out / "window_3d.cfg").write_text(cfg_text(
+        "window_3d", "bar_robot.stl", "window_env.dae", (-5.0, 0.0, 0.0, math.pi / 2, 0, 0, 1),
+        (5.0, 0.0, 0.0, math.pi / 2, 0, 1, 0), ((-8.0, -8.0, -8.0), (8.0, 8.0, 8.0))))
     return out / "window_3d.cfg"
 
 
