@@ -267,3 +267,19 @@ def test_cfg_as_a_scenario_of_a_bench_config(run_cli, tmp_path, problems):
     rows = _bench_rows(tmp_path / "out" / "benchmark.db")
     assert len(rows) == 5 and all(r["correct_solution"] == 1 and r["kns_safe_valid"] == 1 for r in rows)
     assert all(r["ompl_shortcut_valid"] == 1 and r["kns_safe_length"] <= r["none_length"] for r in rows)
+
+
+@pytest.mark.parametrize("robot, extra, needle", [
+    ('{ type = "sphere", radius = 0.2, colour = 1 }', "", "robot.colour"),
+    ('{ type = "polygon", points = [[0, 0], [1, 1], [1, 0], [0, 1]] }', "", "robot.points: the polygon must be convex"),
+    ('{ type = "sphere", radius = 0.2 }', 'obstacles = [ { type = "mesh", file = "none.stl" } ]', "obstacles[0].file: mesh"),
+    ('{ type = "sphere", radius = -1 }', "", "robot.radius: must be > 0"),
+    ('{ type = "sphere", radius = 0.2 }', 'obstacles = [ { type = "disc", center = [0, 0], radius = 1 } ]',
+     "start: the robot at (0, 0, 0) collides"),
+])
+def test_bad_rigid_toml_exits_2_with_one_line(run_cli, tmp_path, robot, extra, needle):
+    toml = tmp_path / "bad.toml"
+    toml.write_text(f'space = "SE2"\nstart = [0, 0, 0]\ngoal = [5, 5, 0]\nbounds = [[-9, -9], [9, 9]]\nrobot = {robot}\n'
+                    f"{extra}\n")
+    code, out, err = run_cli("plan", toml, "--planner", "rrtconnect")
+    assert code == 2 and out == "" and needle in err and str(toml) in err and len(err.strip().splitlines()) == 1
