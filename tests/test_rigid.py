@@ -26,7 +26,8 @@ _SPEC.loader.exec_module(make_problems)
 @pytest.fixture(scope="module")
 def problems(tmp_path_factory):
     out = tmp_path_factory.mktemp("rigid")
-    return {"SE2": make_problems.maze_planar(out), "SE3": make_problems.window_3d(out)}
+    # a wide window and a short bar: the benchmark's narrow window takes seconds to plan
+    return {"SE2": make_problems.maze_planar(out), "SE3": make_problems.window_3d(out, window=1.5, bar=1.0)}
 
 
 def densely_valid(cfg: Path, path: np.ndarray, step: float = 0.02) -> bool:

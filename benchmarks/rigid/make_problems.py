@@ -7,9 +7,10 @@ Writes, with trimesh, OMPL.app-style problems (meshes + ``.cfg``):
 - ``maze_planar.cfg``: an SE(2) maze. Walls 2 m high in a 20 m x 20 m square
   (``maze_env.dae``, written ``Z_UP`` as OMPL.app's files are), a 1.6 m x 0.6 m
   box robot (``car_robot.stl``);
-- ``window_3d.cfg``: an SE(3) room split by a wall with a 3 m x 3 m window
-  (``window_env.dae``) and a 2.0 m x 0.5 m x 0.5 m box robot (``bar_robot.stl``)
-  that must turn to pass it.
+- ``window_3d.cfg``: an SE(3) room split by a wall with a 1.6 m x 1.6 m window
+  (``window_env.dae``) and a 2.4 m x 0.3 m x 0.3 m bar robot (``bar_robot.stl``)
+  that starts along y and ends along z: turning straight from one to the other
+  at the wall does not fit through the window (the tests use a wider window).
 """
 
 from __future__ import annotations
@@ -28,10 +29,14 @@ MAZE_WALLS = [      # (xmin, ymin, xmax, ymax) [m]
     (-10.0, -10.0, -10.0 + WALL, 10.0), (10.0 - WALL, -10.0, 10.0, 10.0),
     (-4.0, -10.0, -4.0 + WALL, 5.0), (3.0, -5.0, 3.0 + WALL, 10.0), (-4.0, -1.0, 0.5, -1.0 + WALL),
 ]
-WINDOW_WALLS = [    # (min xyz, max xyz) [m]: the wall x in [-0.25, 0.25] minus the window |y|, |z| < 1.5
-    ((-0.25, -10.0, -10.0), (0.25, -1.5, 10.0)), ((-0.25, 1.5, -10.0), (0.25, 10.0, 10.0)),
-    ((-0.25, -1.5, -10.0), (0.25, 1.5, -1.5)), ((-0.25, -1.5, 1.5), (0.25, 1.5, 10.0)),
-]
+WINDOW = 0.8        # [m] half side of the square window in the wall x in [-0.25, 0.25]
+BAR = 1.2           # [m] half length of the bar robot (0.3 m x 0.3 m across)
+
+
+def window_walls(window: float) -> list:
+    """(min xyz, max xyz) [m] of the wall x in [-0.25, 0.25] minus the window |y|, |z| < ``window``."""
+    return [((-0.25, -10.0, -10.0), (0.25, -window, 10.0)), ((-0.25, window, -10.0), (0.25, 10.0, 10.0)),
+            ((-0.25, -window, -10.0), (0.25, window, -window)), ((-0.25, -window, window), (0.25, window, 10.0))]
 
 BENCHMARK = {"time_limit": 10.0, "mem_limit": 1000.0, "run_count": 5}   # the .cfg's [benchmark]
 PLANNERS = ("rrtconnect", "prm", "bitstar")                              # the .cfg's [planner]
@@ -86,13 +91,13 @@ def maze_planar(out: Path) -> Path:
     return out / "maze_planar.cfg"
 
 
-def window_3d(out: Path) -> Path:
-    """Write the SE(3) window problem into ``out``; returns its ``.cfg``."""
+def window_3d(out: Path, window: float = WINDOW, bar: float = BAR) -> Path:
+    """Write the SE(3) window problem (window and bar half sizes [m]) into ``out``; returns its ``.cfg``."""
     import trimesh
 
-    env = trimesh.util.concatenate([box_mesh(lo, hi) for lo, hi in WINDOW_WALLS])
+    env = trimesh.util.concatenate([box_mesh(lo, hi) for lo, hi in window_walls(window)])
     write_dae(env, out / "window_env.dae")
-    box_mesh((-1.0, -0.25, -0.25), (1.0, 0.25, 0.25)).export(out / "bar_robot.stl")
+    box_mesh((-bar, -0.15, -0.15), (bar, 0.15, 0.15)).export(out / "bar_robot.stl")
     (out / "window_3d.cfg").write_text(cfg_text(
         "window_3d", "bar_robot.stl", "window_env.dae", (-5.0, 0.0, 0.0, math.pi / 2, 0, 0, 1),
         (5.0, 0.0, 0.0, math.pi / 2, 0, 1, 0), ((-8.0, -8.0, -8.0), (8.0, 8.0, 8.0))))
