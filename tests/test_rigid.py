@@ -284,3 +284,21 @@ def test_bad_rigid_toml_exits_2_with_one_line(run_cli, tmp_path, robot, extra, n
                     f"{extra}\n")
     code, out, err = run_cli("plan", toml, "--planner", "rrtconnect")
     assert code == 2 and out == "" and needle in err and str(toml) in err and len(err.strip().splitlines()) == 1
+
+
+OMPLAPP_PATHS = [("2D/Maze_planar.cfg", "2D/Maze_planar.path"), ("2D/BugTrap_planar.cfg", "2D/BugTrap_planar.path"),
+                 ("3D/cubicles.cfg", "3D/cubicles.path"), ("3D/Twistycool.cfg", "3D/Twistycool.path")]
+
+
+@pytest.mark.parametrize("cfg, solution", OMPLAPP_PATHS)
+def test_omplapp_solution_paths_are_valid_in_our_world(cfg, solution):
+    """With OMPL.app's resources/ folder in $OMPLAPP_RESOURCES: its published paths are valid for our checker."""
+    import os
+
+    root = os.environ.get("OMPLAPP_RESOURCES")
+    if not root or not (Path(root) / cfg).is_file():
+        pytest.skip("set OMPLAPP_RESOURCES to an OMPL.app checkout's resources/ folder")
+    world = RigidWorld.from_scenario(load_scenario(Path(root) / cfg))
+    path = np.loadtxt(Path(root) / solution)
+    assert world.states_valid(path).all()
+    assert world.motions_valid(path[:-1], path[1:]).all()
