@@ -63,24 +63,24 @@ def evaluate_rigid(path, world) -> dict:
     """:func:`evaluate` of a rigid-body path: state rows ``path`` (N, d) in a :class:`~kns_ompl.rigid_world.RigidWorld`.
 
     The geometric measures (length [m], turns, curvature, jerk) are those of
-    the path of the robot's position (x, y; and z in SE(3)/R^3). ``valid``
-    and ``min_clearance`` come from :meth:`RigidWorld.path_check`: every
-    state in bounds, every motion collision-free by conservative advancement,
-    and the least FCL clearance of the whole robot over the states of
-    :meth:`RigidWorld.sample_path` (position steps and turns within the
-    world's resolution); ``mean_clearance`` and ``collision_risk`` average
-    over the same states.
+    the path of the robot's position (x, y; and z in SE(3)/R^3). ``valid`` is
+    :meth:`RigidWorld.path_valid`: every state in bounds, every motion
+    collision-free by conservative advancement. The clearances are FCL
+    distances of the whole robot at the states of :meth:`RigidWorld.sample_path`
+    (position steps and turns within the world's resolution; ``min_clearance``
+    is :meth:`RigidWorld.path_check`'s), averaged over arc length for
+    ``mean_clearance`` and ``collision_risk``.
     """
+    from ..metrics import _arc_weights, clearance_summary, path_length, shape_measures, waypoint_count
     from ..ompl_adapter import as_waypoints
 
     path = as_waypoints(path, world.dimension)
     k = 2 if world.space == "SE2" else 3
-    states = world.sample_path(path)
-    valid, clearance = world.path_check(path)
-    measures = path_measures(path[:, :k], None, world.resolution, exact_min_clearance=clearance,
-                             sampled=(states[:, :k], world.clearances(states)))
-    measures["valid"] = valid
-    return measures
+    states = world.sample_path(path)  # the states RigidWorld.path_check measures, measured once here
+    position = path[:, :k]
+    return {"length": path_length(position), "waypoints": waypoint_count(position), **shape_measures(position),
+            **clearance_summary(world.clearances(states), _arc_weights(states[:, :k])),
+            "valid": world.path_valid(path)}
 
 
 def solution_properties(path, world: World) -> dict:

@@ -11,13 +11,12 @@ from kns_ompl.errors import ConfigError, PathError
 from kns_ompl.ompl_adapter import space_layout
 from kns_ompl.postprocess import ArrayPath, PathChecker, Param, StatePath, apply, process_path, process_states, register
 
+from ._ompl_helpers import real_bounds
+
 
 def _se3_path(points, quaternions):
     space = ob.SE3StateSpace()
-    bounds = ob.RealVectorBounds(3)
-    bounds.setLow(-10)
-    bounds.setHigh(10)
-    space.setBounds(bounds)
+    space.setBounds(real_bounds(3, -10, 10))
     si = ob.SpaceInformation(space)
     si.setStateValidityChecker(lambda s: True)
     si.setup()
@@ -45,6 +44,7 @@ def test_layouts_follow_the_documented_rule():
         layout = space_layout(space)
         assert (layout.reals, layout.position) == (reals, position)
     assert space_layout(ob.RealVectorStateSpace(3)).euclidean and not space_layout(ob.SE2StateSpace()).euclidean
+    assert space_layout(ob.SE2StateSpace()).straight and not space_layout(ob.DubinsStateSpace(0.5)).straight
 
 
 def test_state_path_coords_and_selection_keep_the_original_states():
@@ -95,3 +95,36 @@ def test_array_path_needs_no_ompl_for_kns_and_bad_results_are_named(monkeypatch)
 
     with pytest.raises(ConfigError, match="test-backwards.*not increasing"):
         apply("test-backwards", arr)
+
+
+def test_array_plugins_run_on_rn_only_and_margin_needs_a_world(monkeypatch):
+    from kns_ompl.postprocess import _registry
+
+    monkeypatch.setattr(_registry, "_REGISTRY", dict(_registry._REGISTRY))
+
+    @register("test-ends")
+    def ends(path, checker=None):
+        return path[[0, -1]]
+
+    si, path = _se3_path([(0, 0, 0), (1, 0, 0), (2, 1, 0)], QUATS[:3])
+    with pytest.raises(ConfigError, match="test-ends.*SE3StateSpace"):
+        process_path(path, "test-ends", PathChecker(None, si))
+    with pytest.raises(ConfigError, match="collision world"):
+        process_path(path, "kns-safe:margin=0.5", PathChecker(None, si))
+    assert apply("test-ends", np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 1.0]])).tolist() == [[0, 0], [2, 1]]
+
+
+def test_arrays_with_a_non_rn_space_get_one_error_naming_it():
+    si, _ = _se3_path([(0, 0, 0), (1, 0, 0)], QUATS[:2])
+    arr = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 1.0, 0.0]])
+    for name in ("kns-safe", "ompl-reduce"):
+        with pytest.raises(PathError, match="SE3StateSpace.*process_path"):
+            apply(name, arr, PathChecker(None, si))
+
+
+def test_path_to_array_names_a_non_rn_state_type():
+    from kns_ompl.ompl_adapter import path_to_array
+
+    _, path = _se3_path([(0, 0, 0), (1, 0, 0)], QUATS[:2])
+    with pytest.raises(PathError, match="SE3State states.*StatePath"):
+        path_to_array(path, 3)
