@@ -7,7 +7,7 @@ Writes, with trimesh, OMPL.app-style problems (meshes + ``.cfg``):
 - ``maze_planar.cfg``: an SE(2) maze. Walls 2 m high in a 20 m x 20 m square
   (``maze_env.dae``, written ``Z_UP`` as OMPL.app's files are), a 1.6 m x 0.6 m
   box robot (``car_robot.stl``);
-- ``window_3d.cfg``: an SE(3) room split by a wall with a 1.6 m x 1.6 m window
+- ``window_3d.cfg``: an SE(3) room split by a wall with a 1.8 m x 1.8 m window
   (``window_env.dae``) and a 2.4 m x 0.3 m x 0.3 m bar robot (``bar_robot.stl``)
   that starts along y and ends along z: turning straight from one to the other
   at the wall does not fit through the window (the tests use a wider window).
@@ -29,7 +29,7 @@ MAZE_WALLS = [      # (xmin, ymin, xmax, ymax) [m]
     (-10.0, -10.0, -10.0 + WALL, 10.0), (10.0 - WALL, -10.0, 10.0, 10.0),
     (-4.0, -10.0, -4.0 + WALL, 5.0), (3.0, -5.0, 3.0 + WALL, 10.0), (-4.0, -1.0, 0.5, -1.0 + WALL),
 ]
-WINDOW = 0.8        # [m] half side of the square window in the wall x in [-0.25, 0.25]
+WINDOW = 0.9        # [m] half side of the square window in the wall x in [-0.25, 0.25]
 BAR = 1.2           # [m] half length of the bar robot (0.3 m x 0.3 m across)
 
 
