@@ -185,6 +185,13 @@ class RigidWorld:
         self._manager.distance(self._robot, data, fcl.defaultDistanceCallback)
         return max(float(data.result.min_distance), 0.0)
 
+    def inflated(self, margin: float):
+        """Refused: grown obstacles are a planar-world notion (``kns-safe``'s ``margin`` checks positions only)."""
+        from .errors import ConfigError
+
+        raise ConfigError(f"a clearance margin ({margin:g} m) is only supported in the planar disc world; "
+                          f"this robot is a rigid body in {self.space}: use margin=0")
+
     @property
     def obstacle_count(self) -> int:
         return len(self._objects)

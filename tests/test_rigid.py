@@ -302,3 +302,9 @@ def test_omplapp_solution_paths_are_valid_in_our_world(cfg, solution):
     path = np.loadtxt(Path(root) / solution)
     assert world.states_valid(path).all()
     assert world.motions_valid(path[:-1], path[1:]).all()
+
+
+def test_kns_safe_margin_is_refused_for_rigid_bodies(run_cli, problems):
+    code, out, err = run_cli("simplify", problems["SE3"], "--planner", "rrtconnect", "--seed", "1",
+                             "--post", "kns-safe:margin=0.3")
+    assert code == 2 and "rigid body in SE3: use margin=0" in err and len(err.strip().splitlines()) == 1
