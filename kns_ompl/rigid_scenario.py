@@ -18,6 +18,7 @@ import numpy as np
 from ._validate import Reader
 from .errors import ScenarioError
 from .meshes import load_mesh
+from .scenario import MAX_CHECKS_ACROSS, MAX_COORDINATE
 from .shapes import IDENTITY_QUATERNION, Shape
 
 __all__ = ["RigidScenario", "rigid_scenario_from_dict", "RIGID_SPACES", "axis_angle_quaternion",
@@ -38,6 +39,7 @@ _SHAPE_FIELDS = {
     "mesh": {"file"},
 }
 _POSE_FIELDS = {"center", "quaternion"}
+_LIMITS = {"minimum": -MAX_COORDINATE, "maximum": MAX_COORDINATE}  # the disc world's physical limits
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -147,14 +149,15 @@ def rigid_scenario_from_dict(data: dict, source: str = "<scenario>", default_nam
         if len(raw) != 2:
             raise r.fail("bounds", f"expected [[min {k} values], [max {k} values]]")
         corners = dict(enumerate(raw))
-        bounds = np.array([r.vector(corners, i, k, "bounds") for i in (0, 1)])
+        bounds = np.array([r.vector(corners, i, k, "bounds", **_LIMITS) for i in (0, 1)])
     else:
         bounds = default_bounds(obstacles, start, goal, k)
     collision = r.table(data, "collision", default={})
     r.reject_unknown(collision, {"resolution"}, "collision")
     resolution = None
     if "resolution" in collision:
-        resolution = r.number(collision, "resolution", "collision", minimum=0.0, exclusive_minimum=True)
+        resolution = r.number(collision, "resolution", "collision", minimum=0.0, exclusive_minimum=True,
+                              maximum=MAX_COORDINATE)
     planners = r.table(data, "planners", default={})
     params = {name: r.table(planners, name, "planners") for name in planners}
     scenario = RigidScenario(
@@ -173,7 +176,7 @@ def rigid_scenario_from_dict(data: dict, source: str = "<scenario>", default_nam
 def read_state(r: Reader, data: dict, field: str, space: str) -> np.ndarray:
     """A start/goal state: SE2 ``[x, y, theta]``, SE3 ``[x, y, z, qx, qy, qz, qw]`` (normalised), R3 ``[x, y, z]``."""
     n = {"SE2": 3, "SE3": 7, "R3": 3}[space]
-    q = np.array(r.vector(data, field, n), dtype=float)
+    q = np.array(r.vector(data, field, n, **_LIMITS), dtype=float)
     if space == "SE3":
         norm = float(np.linalg.norm(q[3:]))
         if norm == 0.0:
@@ -192,7 +195,7 @@ def read_shape(r: Reader, item: dict, where: str, space: str, base: Path, robot:
     pose = {}
     if "center" in item:
         dim = 2 if planar and kind in ("disc", "box", "polygon") else 3
-        center = r.vector(item, "center", dim, where)
+        center = r.vector(item, "center", dim, where, **_LIMITS)
         pose["center"] = np.array([*center, 0.0][:3], dtype=float)
     if "quaternion" in item:
         q = np.array(r.vector(item, "quaternion", 4, where), dtype=float)
@@ -201,7 +204,7 @@ def read_shape(r: Reader, item: dict, where: str, space: str, base: Path, robot:
         pose["quaternion"] = q / np.linalg.norm(q)
 
     def positive(key):
-        return r.number(item, key, where, minimum=0.0, exclusive_minimum=True)
+        return r.number(item, key, where, minimum=0.0, exclusive_minimum=True, maximum=MAX_COORDINATE)
 
     if kind in ("sphere", "disc"):
         return Shape(kind="disc" if kind == "disc" and planar and not robot else "sphere",
@@ -211,7 +214,8 @@ def read_shape(r: Reader, item: dict, where: str, space: str, base: Path, robot:
     if kind in ("cylinder", "capsule"):
         return Shape(kind=kind, radius=positive("radius"), length=positive("length"), **pose)
     if kind == "polygon":
-        points = np.array([r.vector(dict(enumerate(r.array(item, "points", where))), i, 2, f"{where}.points")
+        points = np.array([r.vector(dict(enumerate(r.array(item, "points", where))), i, 2, f"{where}.points",
+                                     **_LIMITS)
                            for i in range(len(item["points"]))], dtype=float)
         _check_convex(r, points, f"{where}.points")
         height = positive("height") if "height" in item else (ROBOT_HEIGHT if robot else None)
@@ -237,12 +241,12 @@ def _read_box(r: Reader, item: dict, where: str, prism: bool, height: float | No
     if "size" in item:
         if "min" in item or "max" in item:
             raise r.fail(where, "give either size (with center) or min and max, not both")
-        size = np.array(r.vector(item, "size", dim, where), dtype=float)
+        size = np.array(r.vector(item, "size", dim, where, **_LIMITS), dtype=float)
         if np.any(size <= 0):
             raise r.fail(f"{where}.size", f"{size.tolist()} must be > 0 on every axis")
     else:
-        lo = np.array(r.vector(item, "min", dim, where), dtype=float)
-        hi = np.array(r.vector(item, "max", dim, where), dtype=float)
+        lo = np.array(r.vector(item, "min", dim, where, **_LIMITS), dtype=float)
+        hi = np.array(r.vector(item, "max", dim, where, **_LIMITS), dtype=float)
         if np.any(hi <= lo):
             raise r.fail(f"{where}.max", f"{hi.tolist()} must exceed min {lo.tolist()} on every axis")
         if "center" in item:
@@ -281,10 +285,16 @@ def default_bounds(obstacles, start, goal, k: int) -> np.ndarray:
 
 
 def check_scenario(r: Reader, scenario: RigidScenario) -> None:
-    """Bounds non-empty; start and goal inside them and collision-free (one line naming the field)."""
+    """Bounds non-empty and within the limits; start and goal inside them and collision-free (one line naming the field)."""
     lo, hi = scenario.bounds
     if np.any(hi <= lo):
         raise r.fail("bounds", f"max {hi.tolist()} must exceed min {lo.tolist()} on every axis")
+    if np.any(np.abs(scenario.bounds) > MAX_COORDINATE):
+        raise r.fail("bounds", f"coordinates must lie within +-{MAX_COORDINATE:g} m")
+    resolution = scenario.collision_resolution
+    if resolution is not None and float(np.linalg.norm(hi - lo)) / resolution > MAX_CHECKS_ACROSS:
+        raise r.fail("collision.resolution", f"{resolution:g} m gives more than {MAX_CHECKS_ACROSS:g} sampled "
+                                             "states across the bounds; give a coarser one")
     from .rigid_world import RigidWorld
 
     world = RigidWorld.from_scenario(scenario)
