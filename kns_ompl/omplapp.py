@@ -31,7 +31,7 @@ import numpy as np
 from ._validate import parse_value
 from .errors import ScenarioError
 from .meshes import load_mesh
-from .rigid_scenario import RigidScenario, axis_angle_quaternion, check_scenario
+from .rigid_scenario import RigidScenario, axis_angle_quaternion, check_scenario, wrap_angle
 from .shapes import Shape
 
 __all__ = ["load_cfg", "OMPLAPP_PLANNERS", "planner_registry_name"]
@@ -99,7 +99,7 @@ def load_cfg(path: str | Path) -> RigidScenario:
         position = [number(f"{end}.{a}") for a in "xyz"[:k]]
         theta = number(f"{end}.theta")
         if space == "SE2":
-            return np.array([*position, theta])
+            return np.array([*position, wrap_angle(theta)])
         axis = [number(f"{end}.axis.{a}") for a in "xyz"]
         if not np.linalg.norm(axis) > 0:
             raise ScenarioError(f"{source}: [problem].{end}.axis: the rotation axis is zero")

@@ -173,10 +173,17 @@ def rigid_scenario_from_dict(data: dict, source: str = "<scenario>", default_nam
     return scenario
 
 
+def wrap_angle(theta: float) -> float:
+    """``theta`` [rad] in [-pi, pi), the range of OMPL's SO2 states."""
+    return (float(theta) + math.pi) % (2 * math.pi) - math.pi
+
+
 def read_state(r: Reader, data: dict, field: str, space: str) -> np.ndarray:
-    """A start/goal state: SE2 ``[x, y, theta]``, SE3 ``[x, y, z, qx, qy, qz, qw]`` (normalised), R3 ``[x, y, z]``."""
+    """A start/goal state: SE2 ``[x, y, theta]`` (theta wrapped to [-pi, pi)), SE3 ``[x, y, z, qx, qy, qz, qw]`` (normalised), R3 ``[x, y, z]``."""
     n = {"SE2": 3, "SE3": 7, "R3": 3}[space]
     q = np.array(r.vector(data, field, n, **_LIMITS), dtype=float)
+    if space == "SE2":
+        q[2] = wrap_angle(q[2])
     if space == "SE3":
         norm = float(np.linalg.norm(q[3:]))
         if norm == 0.0:

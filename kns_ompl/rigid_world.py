@@ -103,8 +103,11 @@ def _bisection_order(n: int) -> np.ndarray:
 
 
 def _angle_difference(a: float, b: float) -> float:
-    d = (float(b) - float(a)) % (2 * math.pi)
-    return d - 2 * math.pi if d > math.pi else d
+    """Signed turn [rad] from ``a`` to ``b`` along the shorter arc, as OMPL's SO2 interpolation (angles in [-pi, pi])."""
+    d = float(b) - float(a)
+    if abs(d) <= math.pi:
+        return d
+    return d - 2 * math.pi if d > 0 else d + 2 * math.pi
 
 
 class RigidWorld:

@@ -308,3 +308,26 @@ def test_kns_safe_margin_is_refused_for_rigid_bodies(run_cli, problems):
     code, out, err = run_cli("simplify", problems["SE3"], "--planner", "rrtconnect", "--seed", "1",
                              "--post", "kns-safe:margin=0.3")
     assert code == 2 and "rigid body in SE3: use margin=0" in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("space, q0, q1", [
+    ("SE2", [0, 0, 3.0], [1, 2, -3.0]), ("SE2", [0, 0, -1.0], [1, -2, 2.5]),
+    ("SE3", [0, 0, 0, 0, 0, 0, 1], [1, 2, 3, 0.5, 0.5, 0.5, 0.5]),
+    ("SE3", [0, 0, 0, 0.2, 0.1, 0.0, 0.97467943], [1, 0, 0, -0.5, -0.5, -0.5, -0.5]),
+])
+def test_the_checked_motion_is_the_one_ompl_interpolates(space, q0, q1):
+    from kns_ompl._rigid_adapter import make_rigid_space, rigid_array_to_state, rigid_state_to_array
+
+    bounds = [[-5] * (2 if space == "SE2" else 3), [5] * (2 if space == "SE2" else 3)]
+    ompl_space = make_rigid_space(space, bounds)
+    a, b = rigid_array_to_state(space, ompl_space, q0), rigid_array_to_state(space, ompl_space, q1)
+    out = ompl_space.allocState()
+    for t in (0.0, 0.25, 0.5, 0.9, 1.0):
+        ompl_space.interpolate(a, b, t, out)
+        ours = interpolate(space, q0, q1, t)[0]
+        theirs = rigid_state_to_array(space, out)
+        if space == "SE3" and ours[3:] @ theirs[3:] < 0:
+            theirs[3:] *= -1  # q and -q are one rotation
+        if space == "SE2":  # pi and -pi are one angle
+            ours[2] = theirs[2] + math.remainder(ours[2] - theirs[2], 2 * math.pi)
+        assert np.allclose(ours, theirs, atol=1e-9), (t, ours, theirs)
