@@ -50,7 +50,7 @@ def run(args) -> int:
     created = not Path(args.out).exists()
     out = check_output_dir(args.out)
     for label, scenario in config.scenarios:
-        if getattr(scenario, "unsupported_planners", ()):
+        if str(args.config).lower().endswith(".cfg") and getattr(scenario, "unsupported_planners", ()):
             print(f"kns-ompl bench: note: {label}: skipped planners that OMPL's Python bindings lack: "
                   f"{', '.join(scenario.unsupported_planners)}", file=sys.stderr)
     try:
