@@ -13,10 +13,13 @@ angle along the shorter arc, SE(3) slerp), checked by conservative
 advancement: at fraction ``t`` the robot is ``d`` away from every obstacle, and
 no robot point moves faster than ``|dp| + reach * |dphi|`` per unit of ``t``
 (``reach``: the robot's largest distance from its reference point), so the
-motion is free up to ``t + d / speed``. A motion is accepted only when this
-covers it (states sampled at the world's resolution are tested for collision
-first, which refutes most colliding motions cheaply); it is refused when ``d`` falls to :data:`CONTACT_TOLERANCE` or the
-step budget runs out, so a colliding motion is never accepted.
+motion is free up to ``t + d / speed``. Each step advances by ``d`` less a
+slack of :data:`CONTACT_TOLERANCE` times the world's size, which covers the
+error of FCL's distances (GJK, about 1e-6 of the size between a mesh and a
+primitive). A motion is accepted only when the steps cover it; it is refused
+when ``d`` falls to the slack or the step budget runs out, so a colliding
+motion is never accepted (states sampled at the world's resolution are tested
+for collision first, which refutes most colliding motions cheaply).
 
 FCL tests mesh *surfaces*: a robot wholly inside a closed obstacle mesh is not
 in collision (OMPL.app behaves the same). Motions from a valid state cannot get
@@ -36,8 +39,9 @@ from .shapes import Shape
 __all__ = ["RigidWorld", "STATE_DIMENSIONS", "interpolate", "CONTACT_TOLERANCE", "MAX_ADVANCE_STEPS"]
 
 STATE_DIMENSIONS = {"SE2": 3, "SE3": 7, "R3": 3}
-#: Clearance [m, relative to the world's size] at or below which a motion counts as touching.
-CONTACT_TOLERANCE = 1e-9
+#: Slack [-, times 1 + the bounds' diagonal] taken off every FCL distance in the motion check; a
+#: motion passing closer than it to an obstacle is refused.
+CONTACT_TOLERANCE = 1e-5
 #: Most distance queries [-] per motion before it is refused (a motion grazing an obstacle).
 MAX_ADVANCE_STEPS = 100_000
 
@@ -249,10 +253,10 @@ class RigidWorld:
                 return False
         t = 0.0
         for _ in range(MAX_ADVANCE_STEPS):
-            d = self.clearance(interpolate(self.space, q0, q1, t)[0])
-            if d <= self._tolerance:
+            free = self.clearance(interpolate(self.space, q0, q1, t)[0]) - self._tolerance
+            if free <= 0.0:
                 return False
-            t += d / speed
+            t += free / speed
             if t >= 1.0:
                 return True
         return False
