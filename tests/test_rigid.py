@@ -287,7 +287,8 @@ def test_bad_rigid_toml_exits_2_with_one_line(run_cli, tmp_path, robot, extra, n
 
 
 OMPLAPP_PATHS = [("2D/Maze_planar.cfg", "2D/Maze_planar.path"), ("2D/BugTrap_planar.cfg", "2D/BugTrap_planar.path"),
-                 ("3D/cubicles.cfg", "3D/cubicles.path"), ("3D/Twistycool.cfg", "3D/Twistycool.path")]
+                 ("3D/cubicles.cfg", "3D/cubicles.path"), ("3D/Twistycool.cfg", "3D/Twistycool.path"),
+                 ("3D/Easy.cfg", "3D/Easy.path")]  # the fully valid ones: scenarios/README.md lists the rest
 
 
 @pytest.mark.parametrize("cfg, solution", OMPLAPP_PATHS)
