@@ -105,14 +105,20 @@ class RigidStateValidityChecker(ob.StateValidityChecker):
         return self.world.clearance(rigid_state_to_array(self._space, state))
 
 
-def make_rigid_problem(scenario, world: RigidWorld | None = None):
+def make_rigid_problem(scenario, world: RigidWorld | None = None, motion: str = "exact"):
     """The ``OmplProblem`` of a rigid-body scenario (see the module notes).
 
-    OMPL's state-checking resolution is set to ``world.resolution`` of the
-    space's extent (used by OMPL's own interpolation-based code only; motions
-    go through the motion validator).
+    ``motion="exact"`` (default) sets the conservative motion validator;
+    ``"sampled"`` keeps OMPL's ``DiscreteMotionValidator`` (states
+    ``world.resolution`` apart; may accept a motion that clips an obstacle;
+    for comparison, as OMPL.app checks). OMPL's state-checking resolution is
+    ``world.resolution`` of the space's extent either way.
     """
-    from .ompl_adapter import OmplProblem
+    from .errors import ConfigError
+    from .ompl_adapter import MOTION_CHECKS, OmplProblem
+
+    if motion not in MOTION_CHECKS:
+        raise ConfigError(f"motion check must be one of {', '.join(MOTION_CHECKS)}, got {motion!r}")
 
     world = world or RigidWorld.from_scenario(scenario)
     space = make_rigid_space(scenario.space, scenario.bounds)
@@ -120,8 +126,10 @@ def make_rigid_problem(scenario, world: RigidWorld | None = None):
     si = setup.getSpaceInformation()
     checker = RigidStateValidityChecker(si, world)
     setup.setStateValidityChecker(checker)
-    validator = ExactMotionValidator(si, world, lambda state: rigid_state_to_array(scenario.space, state))
-    si.setMotionValidator(validator)
+    validator = None
+    if motion == "exact":
+        validator = ExactMotionValidator(si, world, lambda state: rigid_state_to_array(scenario.space, state))
+        si.setMotionValidator(validator)
     si.setStateValidityCheckingResolution(min(0.5, world.resolution / space.getMaximumExtent()))
     to_state = lambda q: rigid_array_to_state(scenario.space, space, q)  # noqa: E731
     setup.setStartAndGoalStates(to_state(scenario.start), to_state(scenario.goal), scenario.goal_tolerance)

@@ -155,8 +155,8 @@ def make_problem(scenario: Scenario, world: World | None = None, motion: str = "
     """Build the OMPL ``SimpleSetup`` for ``scenario``.
 
     A rigid-body scenario (``space`` SE2, SE3 or R3) gets
-    :func:`kns_ompl._rigid_adapter.make_rigid_problem` (its own conservative
-    motion validator; ``motion`` does not apply).
+    :func:`kns_ompl._rigid_adapter.make_rigid_problem` (``"exact"``: the
+    conservative motion check of its :class:`~kns_ompl.rigid_world.RigidWorld`).
 
     The state space is R^2 within the scenario bounds; state validity is the
     FCL world; the goal region is a disc of ``scenario.goal_tolerance`` around
@@ -183,7 +183,7 @@ def make_problem(scenario: Scenario, world: World | None = None, motion: str = "
     if getattr(scenario, "space", "R2") != "R2":  # SE2, SE3, R3: rigid bodies
         from ._rigid_adapter import make_rigid_problem
 
-        return make_rigid_problem(scenario, world)
+        return make_rigid_problem(scenario, world, motion)
     if motion not in MOTION_CHECKS:
         raise ConfigError(f"motion check must be one of {', '.join(MOTION_CHECKS)}, got {motion!r}")
     world = world or World.from_scenario(scenario)

@@ -332,3 +332,13 @@ def test_the_checked_motion_is_the_one_ompl_interpolates(space, q0, q1):
         if space == "SE2":  # pi and -pi are one angle
             ours[2] = theirs[2] + math.remainder(ours[2] - theirs[2], 2 * math.pi)
         assert np.allclose(ours, theirs, atol=1e-9), (t, ours, theirs)
+
+
+def test_sampled_motion_check_is_available_for_comparison(problems):
+    from kns_ompl.ompl_adapter import make_problem
+
+    exact = make_problem(load_scenario(problems["SE2"]))
+    sampled = make_problem(load_scenario(problems["SE2"]), motion="sampled")
+    assert exact.motion_validator is not None and sampled.motion_validator is None
+    with pytest.raises(ConfigError, match="motion check"):
+        make_problem(load_scenario(problems["SE2"]), motion="swept")
