@@ -116,9 +116,30 @@ class OmplProblem:
     def space(self) -> ob.StateSpace:
         return self.setup.getStateSpace()
 
+    @property
+    def space_name(self) -> str:
+        """``"R2"``, or ``"SE2"``, ``"SE3"``, ``"R3"`` for rigid-body scenarios."""
+        return getattr(self.scenario, "space", "R2")
+
     def solution_array(self) -> np.ndarray:
-        """The current solution path as an (N, 2) array [m]."""
-        return path_to_array(self.setup.getSolutionPath())
+        """The current solution path as an (N, d) array: (N, 2) [m] in R^2, OMPL.app's state rows otherwise."""
+        return self.path_array(self.setup.getSolutionPath())
+
+    def path_array(self, path: og.PathGeometric) -> np.ndarray:
+        """``path`` as an (N, d) array of this problem's states."""
+        if self.space_name == "R2":
+            return path_to_array(path)
+        from ._rigid_adapter import rigid_path_to_array
+
+        return rigid_path_to_array(self.space_name, path)
+
+    def array_path(self, states) -> og.PathGeometric:
+        """The inverse of :meth:`path_array`: a new ``PathGeometric`` through the rows of ``states``."""
+        if self.space_name == "R2":
+            return array_to_path(self.si, states)
+        from ._rigid_adapter import rigid_array_to_path
+
+        return rigid_array_to_path(self.space_name, self.si, states)
 
 
 def make_space(bounds) -> ob.RealVectorStateSpace:
@@ -140,6 +161,10 @@ MOTION_CHECKS = ("exact", "sampled")
 
 def make_problem(scenario: Scenario, world: World | None = None, motion: str = "exact") -> OmplProblem:
     """Build the OMPL ``SimpleSetup`` for ``scenario``.
+
+    A rigid-body scenario (``space`` SE2, SE3 or R3) gets
+    :func:`kns_ompl._rigid_adapter.make_rigid_problem` (``"exact"``: the
+    conservative motion check of its :class:`~kns_ompl.rigid_world.RigidWorld`).
 
     The state space is R^2 within the scenario bounds; state validity is the
     FCL world; the goal region is a disc of ``scenario.goal_tolerance`` around
@@ -163,6 +188,10 @@ def make_problem(scenario: Scenario, world: World | None = None, motion: str = "
     ConfigError
         For another ``motion``.
     """
+    if getattr(scenario, "space", "R2") != "R2":  # SE2, SE3, R3: rigid bodies
+        from ._rigid_adapter import make_rigid_problem
+
+        return make_rigid_problem(scenario, world, motion)
     if motion not in MOTION_CHECKS:
         raise ConfigError(f"motion check must be one of {', '.join(MOTION_CHECKS)}, got {motion!r}")
     world = world or World.from_scenario(scenario)

@@ -49,6 +49,10 @@ def run(args) -> int:
                            connect_timeout=args.connect_timeout)
     created = not Path(args.out).exists()
     out = check_output_dir(args.out)
+    for label, scenario in config.scenarios:
+        if str(args.config).lower().endswith(".cfg") and getattr(scenario, "unsupported_planners", ()):
+            print(f"kns-ompl bench: note: {label}: skipped planners that OMPL's Python bindings lack: "
+                  f"{', '.join(scenario.unsupported_planners)}", file=sys.stderr)
     try:
         with output_lock(out):  # before any worker or cluster starts
             check_database(out / DB_FILE)

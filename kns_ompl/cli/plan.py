@@ -24,21 +24,23 @@ def run(args) -> int:
     result, problem = plan(args.scenario, args.planner, params, args.time, args.seed)
     valid, clearance = problem.world.path_check(result.path) if result.solved else (False, None)
     record = {
-        "scenario": result.scenario, "planner": args.planner, "planner_name": result.planner_name,
+        "scenario": result.scenario, "planner": result.planner, "planner_name": result.planner_name,
         "status": result.status, "exact": result.exact, "length": result.length,
         "waypoints": int(len(result.path)), "valid": valid, "min_clearance": clearance,
         "time_ms": result.time * 1e3, "path": result.path.tolist(),
     }
     if plot_file is not None and result.solved:
         from ..plots import plot_paths
+        from ..rigid_plots import plot_rigid_paths
 
-        plot_paths(problem.scenario, {args.planner: result.path}, plot_file,
-                   title=f"{result.scenario}: {result.planner_name} ({result.status})")
+        draw = plot_paths if problem.space_name == "R2" else plot_rigid_paths
+        draw(problem.scenario, {result.planner: result.path}, plot_file,
+             title=f"{result.scenario}: {result.planner_name} ({result.status})")
     if args.json:
         print_json(record)
     else:
         print(f"scenario   {record['scenario']}")
-        print(f"planner    {args.planner} ({result.planner_name})")
+        print(f"planner    {result.planner} ({result.planner_name})")
         print(f"status     {record['status']}")
         print(f"length     {record['length']:.2f} m")
         print(f"waypoints  {record['waypoints']}")
@@ -50,6 +52,6 @@ def run(args) -> int:
         if plot_file is not None and result.solved:
             print(f"plot       {plot_file}")
     if not result.exact:
-        print(no_exact_solution_message("plan", result, args.planner, args.time), file=sys.stderr)
+        print(no_exact_solution_message("plan", result, result.planner, args.time), file=sys.stderr)
         return 1
     return 0

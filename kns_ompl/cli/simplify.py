@@ -45,7 +45,7 @@ def register(sub) -> None:
 
 def run(args) -> int:
     from ..planning import plan
-    from ..postprocess import PathChecker, apply, format_spec, get, parse_spec_list, warm_up
+    from ..postprocess import PathChecker, apply_to_problem, format_spec, get, parse_spec_list, warm_up
     from ..postprocess.evaluate import evaluate
 
     check_time_limit(args.time)
@@ -54,7 +54,7 @@ def run(args) -> int:
     specs = [("none", {})] + [s for s in parse_spec_list(args.post or [DEFAULT_POST]) if s != ("none", {})]
     result, problem = plan(args.scenario, args.planner, params, args.time, args.seed)
     if not result.solved:
-        print(no_exact_solution_message("simplify", result, args.planner, args.time), file=sys.stderr)
+        print(no_exact_solution_message("simplify", result, result.planner, args.time), file=sys.stderr)
         return 1
     checker = PathChecker.from_problem(problem)
     warm_up()  # compiled kernels load before the timed runs
@@ -62,29 +62,31 @@ def run(args) -> int:
     for name, given in specs:
         label = format_spec(name, given)
         t0 = time.perf_counter()
-        path = apply(name, result.path, checker, **given)
+        path = apply_to_problem(problem, name, result.path, checker, **given)
         elapsed = time.perf_counter() - t0
         row = {"post": label, "name": name, "params": get(name).resolve(given),
-               "scenario": result.scenario, "planner": args.planner}
+               "scenario": result.scenario, "planner": result.planner}
         row.update(evaluate(path, problem.world))
         row.update(time_ms=elapsed * 1e3, path=path.tolist())
         rows.append(row)
         paths[label] = path
     if plot_file is not None:
         from ..plots import plot_paths
+        from ..rigid_plots import plot_rigid_paths
 
-        plot_paths(problem.scenario, paths, plot_file,
+        draw = plot_paths if problem.space_name == "R2" else plot_rigid_paths
+        draw(problem.scenario, paths, plot_file,
                    title=f"{result.scenario}: {result.planner_name} + post-processors")
     if args.json:
         print_json(rows)
     else:
-        print(f"scenario {result.scenario}  planner {args.planner} ({result.planner_name})  "
+        print(f"scenario {result.scenario}  planner {result.planner} ({result.planner_name})  "
               f"status {result.status}  planning {result.time * 1e3:.1f} ms")
         _print_table(rows)
         if plot_file is not None:
             print(f"plot {plot_file}")
     if not result.exact:
-        print(no_exact_solution_message("simplify", result, args.planner, args.time), file=sys.stderr)
+        print(no_exact_solution_message("simplify", result, result.planner, args.time), file=sys.stderr)
         return 1
     return 0
 

@@ -24,7 +24,7 @@ from ompl import base as ob
 from ompl import tools as ot
 from ompl import util as ou
 
-from ..ompl_adapter import OmplProblem, mean_state_clearance, path_to_array, seed_ompl
+from ..ompl_adapter import OmplProblem, mean_state_clearance, seed_ompl
 from ..postprocess.evaluate import solution_properties
 from .properties import TYPES, parse_value
 
@@ -146,7 +146,7 @@ def benchmark_runs(problem: OmplProblem, planners: list, seeds: list[int], time_
         try:
             if setup.haveSolutionPath():
                 pdef, solution = setup.getProblemDefinition(), setup.getSolutionPath()
-                path = path_to_array(solution, si.getStateDimension())
+                path = problem.path_array(solution)
                 # as OMPL's Benchmark computes them, at full precision; clearance() on the array
                 extra = {
                     "approximate solution BOOLEAN": pdef.hasApproximateSolution(),

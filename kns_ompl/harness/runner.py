@@ -168,7 +168,7 @@ def _post_process(task: Task, problem: OmplProblem, checker, seed: int, raw) -> 
         seed_ompl(derive_seed(seed, spec.label))
         try:
             t0 = time.perf_counter()
-            path = postprocess.apply(spec.name, raw, checker, **spec.params)
+            path = postprocess.apply_to_problem(problem, spec.name, raw, checker, **spec.params)
             elapsed = time.perf_counter() - t0
             out[spec.label] = (elapsed, path, evaluate(path, problem.world))
         except Exception as exc:  # a failing post-processor leaves its properties empty
@@ -178,8 +178,6 @@ def _post_process(task: Task, problem: OmplProblem, checker, seed: int, raw) -> 
 
 def _pipeline_properties(raw: dict, outcome, problem: OmplProblem) -> dict:
     """OMPL's properties of the planner entry ``P+K`` for one run: K's path, ``time`` = planning + K's time."""
-    from ..ompl_adapter import array_to_path
-
     props = dict.fromkeys(PIPELINE_PROPERTIES)
     props.update({k: raw.get(k) for k in ("status ENUM", "solved BOOLEAN", "approximate solution BOOLEAN",
                                           "run index INTEGER", "seed INTEGER")})
@@ -187,10 +185,12 @@ def _pipeline_properties(raw: dict, outcome, problem: OmplProblem) -> dict:
         props.update({"status ENUM": CRASH, "solved BOOLEAN": 0})
     elif outcome is not None:
         seconds, path, measures = outcome
+        geometric = problem.array_path(path)
         props.update({
             "time REAL": (raw.get("time REAL") or 0.0) + seconds,
-            "solution length REAL": measures["length"],
-            "solution smoothness REAL": array_to_path(problem.si, path).smoothness(),
+            # OMPL's length, as for P; in R^2 it is K's `length` column (the same sum, bit for bit)
+            "solution length REAL": measures["length"] if problem.space_name == "R2" else geometric.length(),
+            "solution smoothness REAL": geometric.smoothness(),
             "solution clearance REAL": mean_state_clearance(problem.world, path),
             "solution segments INTEGER": len(path) - 1,
             "correct solution BOOLEAN": measures["valid"],

@@ -66,6 +66,8 @@ _NOT_PARAMS = {"setup", "setName", "setProblemDefinition"}
 def make_planner(name: str, si: ob.SpaceInformation, **params) -> ob.Planner:
     """Planner ``name`` on ``si`` with ``params`` applied; :class:`ConfigError` on a bad name or parameter."""
     key, cls = _lookup(name)
+    if hasattr(cls, "check_space"):
+        cls.check_space(si)
     planner = cls(si)
     for param, value in params.items():
         if isinstance(value, float) and not math.isfinite(value):
@@ -75,7 +77,12 @@ def make_planner(name: str, si: ob.SpaceInformation, **params) -> ob.Planner:
             raise ConfigError(f"planner {key}: unknown parameter {param!r}; "
                               f"valid: {', '.join(planner_parameters(key))}")
         try:
-            setter(value)
+            try:
+                setter(value)
+            except TypeError:
+                if isinstance(value, bool) or value not in (0, 1):
+                    raise
+                setter(bool(value))  # 0/1 for a boolean parameter, as OMPL's ParamSet reads it
         except ConfigError:
             raise
         except (TypeError, ValueError):

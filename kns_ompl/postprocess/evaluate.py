@@ -11,7 +11,7 @@ from ..collision import World
 from ..errors import PathError
 from ..metrics import as_path, path_measures
 
-__all__ = ["evaluate", "solution_properties"]
+__all__ = ["evaluate", "evaluate_rigid", "solution_properties"]
 
 
 def evaluate(path, world: World) -> dict:
@@ -48,6 +48,8 @@ def evaluate(path, world: World) -> dict:
     PathError
         Wrong shape (not (N, 2)) or a NaN/infinite coordinate.
     """
+    if getattr(world, "space", "R2") != "R2":
+        return evaluate_rigid(path, world)
     p = as_path(path)
     if p.shape[1] != 2:
         raise PathError(f"the collision world is planar: expected waypoints of shape (N, 2), got {p.shape}")
@@ -55,6 +57,30 @@ def evaluate(path, world: World) -> dict:
     measures = path_measures(p, world.planar_clearances, world.resolution, exact_min_clearance=clearance)
     measures["valid"] = valid
     return measures
+
+
+def evaluate_rigid(path, world) -> dict:
+    """:func:`evaluate` of a rigid-body path: state rows ``path`` (N, d) in a :class:`~kns_ompl.rigid_world.RigidWorld`.
+
+    The geometric measures (length [m], turns, curvature, jerk) are those of
+    the path of the robot's position (x, y; and z in SE(3)/R^3). ``valid`` is
+    :meth:`RigidWorld.path_valid`: every state in bounds, every motion
+    collision-free by conservative advancement. The clearances are FCL
+    distances of the whole robot at the states of :meth:`RigidWorld.sample_path`
+    (position steps and turns within the world's resolution; ``min_clearance``
+    is :meth:`RigidWorld.path_check`'s), averaged over arc length for
+    ``mean_clearance`` and ``collision_risk``.
+    """
+    from ..metrics import _arc_weights, clearance_summary, path_length, shape_measures, waypoint_count
+    from ..ompl_adapter import as_waypoints
+
+    path = as_waypoints(path, world.dimension)
+    k = 2 if world.space == "SE2" else 3
+    states = world.sample_path(path)  # the states RigidWorld.path_check measures, measured once here
+    position = path[:, :k]
+    return {"length": path_length(position), "waypoints": waypoint_count(position), **shape_measures(position),
+            **clearance_summary(world.clearances(states), _arc_weights(states[:, :k])),
+            "valid": world.path_valid(path)}
 
 
 def solution_properties(path, world: World) -> dict:
