@@ -47,7 +47,7 @@ def _identity(path, checker=None):
 
 
 # Built-in entries, registered on import, in this order after "none".
-from . import kns, rdp, ompl_simplify  # noqa: E402,F401  isort: skip
+from . import kns, rdp, ompl_simplify, taut  # noqa: E402,F401  isort: skip
 
 
 def parse_spec_list(specs: str | Iterable[str]) -> list[tuple[str, dict]]:

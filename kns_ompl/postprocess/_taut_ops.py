@@ -1,0 +1,136 @@
+"""The few operations ``kns-taut`` needs on states, for any OMPL space and for our own worlds.
+
+:func:`kns_ompl.postprocess.taut.taut` treats states as opaque. It holds a
+path as a *batch* (whatever the ops object uses for a sequence of states) and
+asks only for these batched operations:
+
+``count(P)``, ``take(P, idx)``, ``concat(P, Q, ...)``
+    sequence handling;
+``distance(A, B)``
+    (S,) distances between matching states [m];
+``interpolate(A, B, t)``
+    the states ``t`` (S,) of the way from ``A`` to ``B``;
+``motion_valid(A, B)``
+    (S,) bool: the motions ``A[i] -> B[i]`` are valid;
+``coords(P)``
+    an (N, k) float view of the states, for the KNS turning angles only.
+
+:class:`SpaceOps` answers them through an OMPL ``SpaceInformation``
+(``distance``, the space's ``interpolate``, ``checkMotion``), one state at a
+time, so ``kns-taut`` works on any state space. :class:`DiscWorldOps` is the
+fast path for our worlds (a disc robot translating in the plane among discs and
+boxes): rows of an (N, 2) array, Euclidean distance, linear interpolation and
+the exact swept-disc check of :mod:`kns_ompl.segment_distance`, vectorised. For
+R^2 both give the same answers when the ``SpaceInformation``'s motion
+validator is exact (``tests/postprocess/test_taut.py`` checks it).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..segment_distance import segments_clear
+
+__all__ = ["DiscWorldOps", "SpaceOps"]
+
+
+class DiscWorldOps:
+    """Batched state operations for a disc robot in the plane; states are rows of (N, 2) arrays.
+
+    Parameters
+    ----------
+    discs : (K, 3) array_like [m]
+    boxes : (B, 4) array_like [m]
+    radius : float [m]
+        Robot radius plus the clearance to keep (``margin``).
+    bounds : (2, 2) array_like [m], optional
+        Box the robot centre must stay in.
+    """
+
+    def __init__(self, discs=(), boxes=(), radius: float = 0.0, bounds=None):
+        self.discs = np.asarray(discs, dtype=float).reshape(-1, 3)
+        self.boxes = np.asarray(boxes, dtype=float).reshape(-1, 4)
+        self.radius = float(radius)
+        self.bounds = None if bounds is None else np.asarray(bounds, dtype=float).reshape(2, 2)
+
+    @classmethod
+    def from_world(cls, world, margin: float = 0.0) -> "DiscWorldOps":
+        """The ops of a :class:`~kns_ompl.collision.World`, obstacles grown by ``margin`` [m]."""
+        return cls(world.discs, world.boxes, world.robot_radius + margin, world.bounds)
+
+    def batch(self, path) -> np.ndarray:
+        return np.asarray(path, dtype=float)
+
+    def count(self, p) -> int:
+        return len(p)
+
+    def take(self, p, idx) -> np.ndarray:
+        return p[np.asarray(idx, dtype=np.intp)]
+
+    def concat(self, *parts) -> np.ndarray:
+        return np.concatenate(parts)
+
+    def distance(self, a, b) -> np.ndarray:
+        d = b - a
+        return np.sqrt((d * d).sum(axis=1))
+
+    def interpolate(self, a, b, t) -> np.ndarray:
+        return a + (b - a) * np.asarray(t, dtype=float)[:, None]
+
+    def motion_valid(self, a, b) -> np.ndarray:
+        return segments_clear(a, b, self.discs, self.boxes, self.radius, self.bounds)
+
+    def coords(self, p) -> np.ndarray:
+        return p
+
+
+class SpaceOps:
+    """Batched state operations through an OMPL ``SpaceInformation``; a batch is a list of states.
+
+    Parameters
+    ----------
+    si : ompl.base.SpaceInformation
+    motion_valid : callable, optional
+        ``f(s0, s1) -> bool`` replacing ``si.checkMotion`` (e.g. a check with
+        grown obstacles for a margin).
+    """
+
+    def __init__(self, si, motion_valid=None):
+        self.si = si
+        self.space = si.getStateSpace()
+        self._check = motion_valid or si.checkMotion
+
+    def count(self, p) -> int:
+        return len(p)
+
+    def take(self, p, idx) -> list:
+        return [p[i] for i in np.asarray(idx, dtype=np.intp).tolist()]
+
+    def concat(self, *parts) -> list:
+        return [s for part in parts for s in part]
+
+    def distance(self, a, b) -> np.ndarray:
+        return np.array([self.si.distance(x, y) for x, y in zip(a, b)], dtype=float)
+
+    def interpolate(self, a, b, t) -> list:
+        out = []
+        for x, y, f in zip(a, b, np.asarray(t, dtype=float).tolist()):
+            s = self.space.allocState()
+            self.space.interpolate(x, y, f, s)
+            out.append(s)
+        return out
+
+    def motion_valid(self, a, b) -> np.ndarray:
+        return np.array([bool(self._check(x, y)) for x, y in zip(a, b)], dtype=bool)
+
+    def coords(self, p) -> np.ndarray:
+        return np.array([_reals(self.space, s) for s in p], dtype=float).reshape(len(p), -1)
+
+
+def _reals(space, state) -> list:
+    """The real values of ``state`` in the space's order (``getValueAddressAtIndex`` until None)."""
+    values, i = [], 0
+    while (v := space.getValueAddressAtIndex(state, i)) is not None:
+        values.append(float(v))
+        i += 1
+    return values
