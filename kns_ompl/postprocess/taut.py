@@ -9,10 +9,10 @@ lengthens it, and the end states never move):
 2. **Route.** ``route="keep"``: greedy farthest jump over the waypoints, where
    a jump ``i -> j`` needs a valid motion from ``i`` to every waypoint
    ``i+1..j`` (a fan of valid motions sweeps the replaced part, so the path
-   keeps passing each obstacle on the same side). ``route="free"``: the path is
-   resampled to about :data:`FREE_SAMPLES` states, and the shortest chain of
-   valid motions between any of them, in path order, is taken (dynamic
-   programming over all pairs), which may pass an obstacle on the other side.
+   keeps passing each obstacle on the same side). ``route="free"`` also
+   tightens the shortest route through a lattice spanning the path and its
+   mirror image across the start-goal chord (:func:`_lattice_route`), which
+   may pass obstacles on the other side, and keeps the shorter result.
 3. **Tightening**, repeated until a round gains less than ``tolerance`` or
    ``max_iterations`` / ``time_budget`` run out:
 
@@ -48,14 +48,14 @@ from ._taut_ops import DiscWorldOps, SpaceOps
 __all__ = ["taut", "kns_taut", "ROUTES", "DEFAULT_TOLERANCE", "DEFAULT_MAX_ITERATIONS", "DEFAULT_TIME_BUDGET"]
 
 ROUTES = ("keep", "free")
-DEFAULT_TOLERANCE = 1e-4        # [m] least length gain of a cut, and of a tightening round, worth another one
+DEFAULT_TOLERANCE = 1e-3        # [m] least length gain of a cut, and of a tightening round, worth another one
 DEFAULT_MAX_ITERATIONS = 100    # tightening rounds at most
 DEFAULT_TIME_BUDGET = 1.0       # [s] wall-clock guard on the tightening rounds
 KNS_THRESHOLD = 30.0            # [deg] KNS turning-angle threshold of step 1 (the kns default)
 CUT_LEVELS = 8                  # probes per multisection stage of a corner cut
 FAN_WIDTH = 16                  # farthest jump looked at from each waypoint, in waypoints
 LATTICE_SAMPLES = 32            # route="free": path positions of the lattice (plus the waypoints)
-LATTICE_LEVELS = np.array([0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0])  # from path (0) to mirror image (2)
+LATTICE_LEVELS = np.array([0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0])  # path 0, chord 1, mirror 2
 LATTICE_REACH = 6               # route="free": lattice edges reach this many path positions ahead
 
 
@@ -164,7 +164,7 @@ def _lattice_route(p, ops):
     Each state ``q`` of the resampled path (arc-length fraction ``f``) gives
     the states ``interpolate(q, c, t)`` for ``t`` in :data:`LATTICE_LEVELS`,
     where ``c`` is the state ``f`` of the way along the chord from start to
-    goal (``t = 0`` is the path, 1 the chord, 2 the mirror image). Edges join
+    goal (``t = 0`` is the path, 1 the chord, 2 the mirror image, beyond 2 past it). Edges join
     states up to :data:`LATTICE_REACH` path positions ahead; the shortest chain
     of valid edges (dynamic programming in path order) is the route. The
     resampled path itself is in the lattice, so a route always exists.

@@ -54,9 +54,10 @@ SE04_LISTED = "SE04 (Table 6)"  # row name of Table 6's seven-obstacle SE04
 KNS_SAFE_PARAMS = {"passes": 0, "margin": 0.0}
 
 #: Methods compared, in report order: label -> registry post-processor ("apf" is the raw path).
-METHODS = ("apf", "rdp", "kns", "kns-safe", "ompl-reduce", "ompl-shortcut", "ompl-rope", "ompl-max",
+METHODS = ("apf", "rdp", "kns", "kns-safe", "kns-taut", "ompl-reduce", "ompl-shortcut", "ompl-rope", "ompl-max",
            "ompl-bspline")
-METHOD_LABELS = {"apf": "APF", "rdp": "RDP", "kns": "KNS", "kns-safe": "KNS-safe", "ompl-reduce": "OMPL reduce",
+METHOD_LABELS = {"apf": "APF", "rdp": "RDP", "kns": "KNS", "kns-safe": "KNS-safe", "kns-taut": "KNS-taut",
+                 "ompl-reduce": "OMPL reduce",
                  "ompl-shortcut": "OMPL shortcut", "ompl-rope": "OMPL rope", "ompl-max": "OMPL max",
                  "ompl-bspline": "OMPL B-spline", "shortest": "shortest"}
 _RANDOMISED = ("ompl-reduce", "ompl-shortcut", "ompl-max")

@@ -117,7 +117,10 @@ def _summary(results: dict, validation: dict | None) -> str:
         f"{_pct(gaps['kns'])} % (KNS) longer than the exact shortest collision-free path (the optimality gap). "
         f"OMPL's `simplifyMax` gets to {_pct(gaps['ompl-max'])} %, but it pulls the path tight against the "
         f"obstacles: clearance {av['ompl-max']['min_clearance_analytic'] * 1000:+.1f} mm at worst, colliding in "
-        f"{n - av['ompl-max']['collision_free_analytic']} of {n} by the analytic check.",
+        f"{n - av['ompl-max']['collision_free_analytic']} of {n} by the analytic check. `kns-taut` (KNS, then "
+        f"pulled taut with exact motion checks) gets to {_pct(gaps['kns-taut'])} % and is collision-free in "
+        f"{av['kns-taut']['collision_free_analytic']} of {n}; the rest of its gap is the APF's route, which it "
+        f"keeps (see docs/path-quality.md).",
     ]
     if validation:
         v = validation

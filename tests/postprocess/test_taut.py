@@ -37,15 +37,17 @@ def se03():
     return problem, result.path, best
 
 
-def test_one_disc_gets_within_a_millimetre_of_the_shortest_path():
+def test_one_disc_converges_to_the_shortest_path():
     # a point robot goes around a disc of radius 1 on a box-shaped detour
     discs = [(5.0, 0.0, 1.0)]
     raw = np.array([[0.0, 0.0], [0.0, 3.0], [10.0, 3.0], [10.0, 0.0]])
-    out = apply("kns-taut", raw, PathChecker(World(discs=discs, robot_radius=0.0)))
+    checker = PathChecker(World(discs=discs, robot_radius=0.0))
     best = shortest_path(raw[0], raw[-1], discs).length
-    assert exact_valid(out, discs)
-    np.testing.assert_array_equal(out[[0, -1]], raw[[0, -1]])
-    assert best <= path_length(out) < best + 1e-3
+    for tolerance, within in ((1e-3, 1e-3 * best), (1e-5, 1e-3)):  # default: 0.1 %; finer: 1 mm
+        out = apply("kns-taut", raw, checker, tolerance=tolerance)
+        assert exact_valid(out, discs)
+        np.testing.assert_array_equal(out[[0, -1]], raw[[0, -1]])
+        assert best <= path_length(out) < best + within
 
 
 def test_se03_keep_and_free(se03):
@@ -72,7 +74,8 @@ def test_margin_keeps_clearance_on_new_segments(se03):
     assert path_length(out) < path_length(raw)
 
 
-def test_same_answers_through_the_space_information():
+@pytest.mark.parametrize("route", ["keep", pytest.param("free", marks=pytest.mark.slow)])
+def test_same_answers_through_the_space_information(route):
     """The generic SpaceOps (states through an OMPL SpaceInformation with an exact motion validator)
     gives the fast path's answer."""
     sc = load_scenario("SE02")
@@ -87,13 +90,14 @@ def test_same_answers_through_the_space_information():
     validator = Exact(si)
     si.setMotionValidator(validator)
     result, _ = plan(sc, "grid-apf")
-    fast = taut(result.path, DiscWorldOps(sc.discs, sc.boxes, sc.robot_radius, sc.bounds), route="free")
+    fast = taut(result.path, DiscWorldOps(sc.discs, sc.boxes, sc.robot_radius, sc.bounds), route=route,
+                time_budget=600)
     states = []
     for q in result.path:
         s = si.allocState()
         s[0], s[1] = float(q[0]), float(q[1])
         states.append(s)
-    generic = taut(states, SpaceOps(si), route="free")
+    generic = taut(states, SpaceOps(si), route=route, time_budget=600)  # no time limit: same rounds
     assert len(generic) == len(fast)
     np.testing.assert_allclose([[s[0], s[1]] for s in generic], fast, rtol=0, atol=1e-9)
 
