@@ -29,9 +29,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..ompl_adapter import space_layout, states_to_array
 from ..segment_distance import segments_clear
 
-__all__ = ["DiscWorldOps", "SpaceOps"]
+__all__ = ["DiscWorldOps", "SpaceOps", "position_coordinates"]
 
 
 class DiscWorldOps:
@@ -115,7 +116,7 @@ class SpaceOps:
     def interpolate(self, a, b, t) -> list:
         out = []
         for x, y, f in zip(a, b, np.asarray(t, dtype=float).tolist()):
-            s = self.space.allocState()
+            s = self.si.allocState()
             self.space.interpolate(x, y, f, s)
             out.append(s)
         return out
@@ -124,13 +125,11 @@ class SpaceOps:
         return np.array([bool(self._check(x, y)) for x, y in zip(a, b)], dtype=bool)
 
     def coords(self, p) -> np.ndarray:
-        return np.array([_reals(self.space, s) for s in p], dtype=float).reshape(len(p), -1)
+        """The position view of the states (``ompl_adapter.space_layout``), at least 2 columns."""
+        view = position_coordinates(self.space, p)
+        return view if view.shape[1] >= 2 else np.hstack([view, np.zeros((len(view), 2 - view.shape[1]))])
 
 
-def _reals(space, state) -> list:
-    """The real values of ``state`` in the space's order (``getValueAddressAtIndex`` until None)."""
-    values, i = [], 0
-    while (v := space.getValueAddressAtIndex(state, i)) is not None:
-        values.append(float(v))
-        i += 1
-    return values
+def position_coordinates(space, states) -> np.ndarray:
+    """(N, k) position coordinates of ``states`` (x, y for SE(2); all of R^n; ...)."""
+    return states_to_array(space, states, space_layout(space).columns("position"))

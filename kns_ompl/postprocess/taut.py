@@ -40,10 +40,12 @@ import time
 
 import numpy as np
 
+from ..errors import ConfigError
 from ._checker import PathChecker
 from ._kns_kernel import kns_mask
+from ._path import ArrayPath, StatePath, accepts_arrays
 from ._registry import Param, register
-from ._taut_ops import DiscWorldOps, SpaceOps
+from ._taut_ops import DiscWorldOps, SpaceOps, position_coordinates
 
 __all__ = ["taut", "kns_taut", "ROUTES", "DEFAULT_TOLERANCE", "DEFAULT_MAX_ITERATIONS", "DEFAULT_TIME_BUDGET"]
 
@@ -276,15 +278,7 @@ def _cut_corners(p, ops, tolerance: float):
     return ops.take(ops.concat(p, pa, pb), order)
 
 
-def _ops_for(checker: PathChecker, margin: float):
-    """DiscWorldOps when the checker has one of our worlds, else SpaceOps over its SpaceInformation."""
-    if checker.world is not None:
-        return DiscWorldOps.from_world(checker.world, margin)
-    si = checker.require_si("kns-taut")
-    return SpaceOps(si)
-
-
-@register("kns-taut", needs_checker=True,
+@register("kns-taut", needs_checker=True, interface="path",
           description="KNS, then a deterministic tightening against the obstacles (valid in, valid out)",
           margin=Param(0.0, "m", "clearance every new segment keeps (obstacles grown by margin); "
                        "input segments are kept as they are", minimum=0.0),
@@ -294,21 +288,26 @@ def _ops_for(checker: PathChecker, margin: float):
                                minimum=0),
           time_budget=Param(DEFAULT_TIME_BUDGET, "s", "wall-clock limit of the tightening rounds", minimum=1e-6),
           route=Param("keep", "", "keep: pass every obstacle on the same side as the input; "
-                      "free: may switch to a shorter route a valid shortcut opens", choices=ROUTES))
-def kns_taut(path, checker: PathChecker, margin: float = 0.0, tolerance: float = DEFAULT_TOLERANCE,
+                      "free: may switch to a shorter route through a lattice between the path and its mirror "
+                      "image", choices=ROUTES))
+@accepts_arrays
+def kns_taut(path: StatePath, checker: PathChecker, margin: float = 0.0, tolerance: float = DEFAULT_TOLERANCE,
              max_iterations: int = DEFAULT_MAX_ITERATIONS, time_budget: float = DEFAULT_TIME_BUDGET,
-             route: str = "keep") -> np.ndarray:
+             route: str = "keep") -> StatePath | np.ndarray:
     """KNS, then pull the path taut against the obstacles (see the module docstring).
 
     Parameters
     ----------
-    path : (N, d) ndarray [m]
-        Finite waypoints; not modified.
+    path : StatePath or (N, d) ndarray
+        States of any supported space (or R^n waypoints [m]); not modified.
     checker : PathChecker
-        Our worlds (a checker with a collision world) use the exact vectorised
-        capsule check; otherwise every query goes through the checker's
-        ``SpaceInformation``.
+        An (N, 2) array with a checker that has one of our worlds runs on the
+        exact vectorised capsule check (:class:`DiscWorldOps`); every other
+        path goes through the ``SpaceInformation`` (:class:`SpaceOps`:
+        ``si.checkMotion``, ``si.distance``, the space's ``interpolate``).
     margin : float [m], >= 0
+        Every new segment is checked against obstacles grown by ``margin``
+        (needs the checker's world; on states, their position coordinates).
     tolerance : float [m], > 0
     max_iterations : int, >= 0
     time_budget : float [s], > 0
@@ -316,16 +315,32 @@ def kns_taut(path, checker: PathChecker, margin: float = 0.0, tolerance: float =
 
     Returns
     -------
-    (M, d) ndarray
-        Same end points, never longer than ``path``; valid whenever ``path``
-        is. Paths of 0, 1 or 2 waypoints come back unchanged.
+    StatePath (an ``ArrayPath`` for array input), or all indices
+        Same end states, never longer than ``path``; valid whenever ``path``
+        is. Paths of 0, 1 or 2 states come back unchanged (all indices).
     """
-    p = np.asarray(path, dtype=float)
-    if len(p) <= 2:
-        return p.copy()
-    out = np.asarray(taut(p, _ops_for(checker, margin), tolerance, max_iterations, time_budget, route), dtype=float)
-    return out if _array_length(out) <= _array_length(p) else p.copy()
+    if len(path) <= 2:
+        return np.arange(len(path))
+    args = (tolerance, max_iterations, time_budget, route)
+    if isinstance(path, ArrayPath) and checker is not None and checker.world is not None and path.array.shape[1] == 2:
+        ops = DiscWorldOps.from_world(checker.world, margin)
+        out = taut(path.array, ops, *args)
+        return ArrayPath(out, checker) if _length(out, ops) <= _length(path.array, ops) else np.arange(len(path))
+    ops = SpaceOps(path.si, _margin_check(path, checker, margin))
+    out = taut(list(path.states), ops, *args)
+    return path.with_states(out) if _length(out, ops) <= _length(list(path.states), ops) else np.arange(len(path))
 
 
-def _array_length(p: np.ndarray) -> float:
-    return float(np.sqrt((np.diff(p, axis=0) ** 2).sum(axis=1)).sum())
+def _margin_check(path: StatePath, checker: PathChecker | None, margin: float):
+    """``f(s0, s1)`` checking a motion with obstacles grown by ``margin``; None (``si.checkMotion``) for 0."""
+    if margin <= 0:
+        return None
+    if checker is None:
+        raise ConfigError("post-processor kns-taut: margin needs a PathChecker with a collision world")
+    grown, space = checker.inflated(margin), path.space
+
+    def check(s0, s1):
+        q = position_coordinates(space, [s0, s1])
+        return grown.motion_valid(q[0], q[1])
+
+    return check

@@ -11,13 +11,14 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from ompl import base as ob
+from ompl import geometric as og
 
 from kns_ompl import load_scenario, make_problem
 from kns_ompl.collision import World
 from kns_ompl.errors import ConfigError
 from kns_ompl.metrics import path_length
 from kns_ompl.planning import plan
-from kns_ompl.postprocess import PathChecker, apply, get
+from kns_ompl.postprocess import PathChecker, apply, get, process_path
 from kns_ompl.postprocess._taut_ops import DiscWorldOps, SpaceOps
 from kns_ompl.postprocess.taut import taut
 from kns_ompl.segment_distance import new_segments, segment_distances, segments_clear
@@ -76,19 +77,10 @@ def test_margin_keeps_clearance_on_new_segments(se03):
 
 @pytest.mark.parametrize("route", ["keep", pytest.param("free", marks=pytest.mark.slow)])
 def test_same_answers_through_the_space_information(route):
-    """The generic SpaceOps (states through an OMPL SpaceInformation with an exact motion validator)
-    gives the fast path's answer."""
+    """The generic SpaceOps (states through make_problem's SpaceInformation, whose motion validator is
+    the exact swept-disc check) gives the fast path's answer."""
     sc = load_scenario("SE02")
-    problem = make_problem(sc)
-    si = problem.si
-
-    class Exact(ob.MotionValidator):
-        def checkMotion(self, s1, s2):  # noqa: N802 - OMPL's name
-            return bool(segments_clear([[s1[0], s1[1]]], [[s2[0], s2[1]]], sc.discs, sc.boxes, sc.robot_radius,
-                                       sc.bounds)[0])
-
-    validator = Exact(si)
-    si.setMotionValidator(validator)
+    si = make_problem(sc).si
     result, _ = plan(sc, "grid-apf")
     fast = taut(result.path, DiscWorldOps(sc.discs, sc.boxes, sc.robot_radius, sc.bounds), route=route,
                 time_budget=600)
@@ -134,3 +126,29 @@ def test_valid_in_valid_out_never_longer_ends_kept_deterministic(case, route, ma
     assert path_length(out) <= path_length(path) + 1e-9
     np.testing.assert_array_equal(out[[0, -1]], path[[0, -1]])
     np.testing.assert_array_equal(apply("kns-taut", path, checker, route=route, margin=margin), out)
+
+
+def test_se2_states_through_the_space_information():
+    """On SE(2) (no fast path) every query goes through the SpaceInformation: a detour around a disc
+    is pulled taut, end states (heading included) are kept bit for bit, every motion is valid."""
+    space = ob.SE2StateSpace()
+    bounds = ob.RealVectorBounds(2)
+    bounds.setLow(-2)
+    bounds.setHigh(12)
+    space.setBounds(bounds)
+    si = ob.SpaceInformation(space)
+    si.setStateValidityChecker(lambda s: (s.getX() - 5.0) ** 2 + s.getY() ** 2 > 1.0)
+    si.setStateValidityCheckingResolution(0.001)
+    si.setup()
+    path = og.PathGeometric(si)
+    for x, y, yaw in [(0, 0, 0.3), (0, 3, 1.0), (10, 3, -0.5), (10, 0, 2.0)]:
+        s = space.allocState()
+        s.setX(x), s.setY(y), s.setYaw(yaw)
+        path.append(s)
+    out = process_path(path, "kns-taut", PathChecker(None, si))
+    n = out.getStateCount()
+    assert path.length() - out.length() > 3.0
+    assert all(si.checkMotion(out.getState(i), out.getState(i + 1)) for i in range(n - 1))
+    for k, j in ((0, 0), (3, n - 1)):
+        a, b = path.getState(k), out.getState(j)
+        assert (a.getX(), a.getY(), a.getYaw()) == (b.getX(), b.getY(), b.getYaw())
