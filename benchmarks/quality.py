@@ -18,7 +18,7 @@ Measures per path, all by code independent of the project's collision checking
 - new segments below the margin: for specs with ``margin``, segments that are not a piece of an
   input segment and pass closer than robot radius + margin;
 - time: the least of ``--repeat`` calls of ``postprocess.apply`` [ms] (after one warm-up call per
-  post-processor); the table gives the median over paths.
+  post-processor; a call slower than ``SLOW`` is not repeated); the table gives the median over paths.
 """
 
 from __future__ import annotations
@@ -49,6 +49,7 @@ RRT_SEEDS = (1, 2, 3)
 RRT_TIME = 1.0                             # [s] RRTConnect time limit
 EXTRA_SPECS = ["kns-safe:passes=0", "kns-taut:margin=0.25", "kns-taut:route=free"]
 RANDOMISED = {"ompl-reduce", "ompl-shortcut", "ompl-max"}
+SLOW = 0.2                                 # [s] a call this slow is not repeated
 DOC = REPO / "docs" / "path-quality.md"
 PLOT = REPO / "docs" / "path-quality.png"
 BEGIN, END = "<!-- quality-table:begin -->", "<!-- quality-table:end -->"
@@ -79,7 +80,7 @@ def measure(spec: str, cases, repeat: int) -> list[dict]:
     for group, sc, problem, planner, raw, best in cases:
         checker = PathChecker.from_problem(problem)
         times = []
-        for _ in range(repeat):
+        while len(times) < repeat and sum(times) < SLOW:
             if name in RANDOMISED:
                 seed_ompl(1)
             t0 = time.perf_counter()
@@ -156,7 +157,8 @@ def write_doc(summaries, dropped: int, elapsed: float, repeat: int) -> None:
              f"RRTConnect paths (seeds {', '.join(map(str, RRT_SEEDS))}, {RRT_TIME:g} s):\n\n"
              f"{table(summaries, 'rrtconnect')}\n"
              f"{dropped} planning runs without an exact solution are left out (grid APF stops in a local "
-             f"minimum in some generated worlds). Time per path is the least of {repeat} calls. Whole run: "
+             f"minimum in some generated worlds). Time per path is the least of {repeat} calls (one when it takes "
+             f"over {SLOW:g} s). Whole run: "
              f"{elapsed:.0f} s.\n\n{END}")
     DOC.write_text(re.sub(re.escape(BEGIN) + ".*?" + re.escape(END), lambda _: block, doc, flags=re.S))
 
