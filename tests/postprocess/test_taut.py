@@ -123,6 +123,8 @@ def test_valid_in_valid_out_never_longer_ends_kept_deterministic(case, route, ma
     checker = PathChecker(World(discs=discs, robot_radius=robot))
     out = apply("kns-taut", path, checker, route=route, margin=margin)
     assert exact_valid(out, discs, radius=robot)
+    fresh = new_segments(out, path)
+    assert (segment_distances(out[:-1][fresh], out[1:][fresh], discs) > robot + margin).all()
     assert path_length(out) <= path_length(path) + 1e-9
     np.testing.assert_array_equal(out[[0, -1]], path[[0, -1]])
     np.testing.assert_array_equal(apply("kns-taut", path, checker, route=route, margin=margin), out)
