@@ -144,7 +144,7 @@ def plot(summaries: list[dict], path: Path) -> None:
         ax.set_xscale("log")
         ax.set_yscale("symlog", linthresh=0.1)
         ax.set_xlabel("median time per SE path [ms]")
-        ax.set_title(f"{planner} paths, SE01-SE12 (red: some output collides)")
+        ax.set_title(f"{planner} paths: SE01-SE12 mean (red: some output collides, SE or random)", fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
     axes[0].set_ylabel("mean excess over the shortest path [%]")
     fig.tight_layout()
