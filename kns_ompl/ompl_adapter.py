@@ -46,7 +46,7 @@ __all__ = [
     "SpaceLayout",
     "space_layout",
     "states_to_array",
-    "path_states",
+    "geometric_copy",
     "states_to_path",
     "COORDS",
 ]
@@ -188,16 +188,34 @@ def state_to_array(state, dim: int = 2) -> np.ndarray:
 
 
 def array_to_state(space: ob.StateSpace, q) -> ob.State:
-    """A newly allocated state of ``space`` holding the coordinates ``q``."""
+    """A newly allocated state of the R^n ``space`` holding the coordinates ``q``.
+
+    Raises :class:`PathError` naming the space type for any other space
+    (arrays are R^n waypoints; other spaces keep their states).
+    """
+    _require_rn(space)
     state = space.allocState()
     for i, value in enumerate(np.asarray(q, dtype=float).ravel()):
         state[i] = float(value)
     return state
 
 
+def _require_rn(space) -> None:
+    if not isinstance(space, ob.RealVectorStateSpace):
+        raise PathError(f"waypoint arrays are R^n coordinates, but the state space is {type(space).__name__}; "
+                        "post-process its PathGeometric (process_path) instead")
+
+
 def path_to_array(path: og.PathGeometric, dim: int = 2) -> np.ndarray:
-    """Waypoints of ``path`` as an (N, dim) float array [m] (a copy)."""
+    """Waypoints of an R^n ``path`` as an (N, dim) float array [m] (a copy).
+
+    Raises :class:`PathError` naming the state type for a path of another
+    space (its coordinates: ``postprocess.StatePath.from_geometric(path, si).coords()``).
+    """
     n = path.getStateCount()
+    if n and not isinstance(path.getState(0), ob.RealVectorStateType):
+        raise PathError(f"path_to_array reads R^n paths, but the path holds {type(path.getState(0)).__name__} "
+                        "states; use kns_ompl.postprocess.StatePath.from_geometric(path, si).coords()")
     out = np.empty((n, dim), dtype=float)
     for i in range(n):
         s = path.getState(i)
@@ -209,11 +227,12 @@ def path_to_array(path: og.PathGeometric, dim: int = 2) -> np.ndarray:
 def array_to_path(si: ob.SpaceInformation, waypoints) -> og.PathGeometric:
     """A new ``PathGeometric`` on ``si`` through the rows of ``waypoints`` (N, d).
 
-    Raises :class:`PathError` for a wrongly shaped array or non-finite values.
+    Raises :class:`PathError` for a space other than R^n, a wrongly shaped array or non-finite values.
     """
+    space = si.getStateSpace()
+    _require_rn(space)
     arr = as_waypoints(waypoints, si.getStateDimension())
     path = og.PathGeometric(si)
-    space = si.getStateSpace()
     for q in arr:
         path.append(array_to_state(space, q))
     return path
@@ -258,12 +277,17 @@ class SpaceLayout:
     euclidean : bool
         True for a ``RealVectorStateSpace``: the reals are the whole state
         and its metric is Euclidean on them.
+    straight : bool
+        True when the space's ``interpolate`` moves the position part along a
+        straight segment (R^n, SE(2), SE(3) and compounds of real-vector and
+        rotation spaces); False for Dubins and Reeds-Shepp (car curves).
     """
 
     type_name: str
     reals: int
     position: tuple
     euclidean: bool
+    straight: bool = True
 
     def columns(self, coords: str) -> tuple:
         """Indices of the reals shown by the coordinate view ``coords`` (:data:`COORDS`)."""
@@ -288,7 +312,14 @@ def space_layout(space: ob.StateSpace) -> SpaceLayout:
         raise PathError(f"state space {type_name} ({space.getName()}): it has no real coordinates, "
                         "so paths on it cannot be post-processed")
     return SpaceLayout(type_name, reals, tuple(position) or tuple(range(reals)),
-                       isinstance(space, ob.RealVectorStateSpace))
+                       isinstance(space, ob.RealVectorStateSpace), not _curved(space))
+
+
+def _curved(space) -> bool:
+    """True when ``space`` or one of its subspaces interpolates along curves (Dubins, Reeds-Shepp)."""
+    if isinstance(space, (ob.DubinsStateSpace, ob.ReedsSheppStateSpace)):
+        return True
+    return space.isCompound() and any(_curved(space.getSubspace(i)) for i in range(space.getSubspaceCount()))
 
 
 def _layout(space, offset: int) -> tuple[int, list]:
@@ -318,21 +349,21 @@ def states_to_array(space: ob.StateSpace, states, columns) -> np.ndarray:
     fill a Python list), so it works for any space :func:`space_layout` accepts.
     """
     value = space.getValueAddressAtIndex
-    out = np.empty((len(states), len(columns)), dtype=float)
-    for i, state in enumerate(states):
-        out[i] = [value(state, j) for j in columns]
-    return out
+    columns = list(columns)
+    flat = np.fromiter((value(state, j) for state in states for j in columns), dtype=float,
+                       count=len(states) * len(columns))
+    return flat.reshape(len(states), len(columns))
 
 
-def path_states(path, si: ob.SpaceInformation) -> list:
-    """Owned copies (``si.cloneState``) of the states of a ``PathGeometric``, or of a ``PathControl``'s.
+def geometric_copy(path) -> og.PathGeometric:
+    """A new ``og.PathGeometric`` owning copies of the states of ``path``.
 
-    A control path gives its states only (``asGeometric()``: the controls and
-    their durations are dropped).
+    A control path (``oc.PathControl``) gives its ``asGeometric()``: its
+    states only, the controls and their durations are dropped.
     """
     if hasattr(path, "asGeometric"):
-        path = path.asGeometric()
-    return [si.cloneState(s) for s in path.getStates()]
+        return path.asGeometric()
+    return og.PathGeometric(path)
 
 
 def states_to_path(si: ob.SpaceInformation, states) -> og.PathGeometric:

@@ -308,6 +308,8 @@ def kns_taut(path: StatePath, checker: PathChecker, margin: float = 0.0, toleran
     margin : float [m], >= 0
         Every new segment is checked against obstacles grown by ``margin``
         (needs the checker's world; on states, their position coordinates).
+        Refused (``ConfigError``) on Dubins / Reeds-Shepp spaces, whose
+        motions are curves.
     tolerance : float [m], > 0
     max_iterations : int, >= 0
     time_budget : float [s], > 0
@@ -337,6 +339,9 @@ def _margin_check(path: StatePath, checker: PathChecker | None, margin: float):
         return None
     if checker is None:
         raise ConfigError("post-processor kns-taut: margin needs a PathChecker with a collision world")
+    if not path.layout.straight:
+        raise ConfigError(f"post-processor kns-taut: margin checks new segments as straight segments, but "
+                          f"{path.layout.type_name} moves along curves; use margin=0")
     grown, space = checker.inflated(margin), path.space
 
     def check(s0, s1):

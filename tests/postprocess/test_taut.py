@@ -154,3 +154,21 @@ def test_se2_states_through_the_space_information():
     for k, j in ((0, 0), (3, n - 1)):
         a, b = path.getState(k), out.getState(j)
         assert (a.getX(), a.getY(), a.getYaw()) == (b.getX(), b.getY(), b.getYaw())
+
+
+def test_margin_refused_on_curved_spaces():
+    space = ob.DubinsStateSpace(1.0)
+    bounds = ob.RealVectorBounds(2)
+    bounds.setLow(-5)
+    bounds.setHigh(5)
+    space.setBounds(bounds)
+    si = ob.SpaceInformation(space)
+    si.setStateValidityChecker(lambda s: True)
+    si.setup()
+    path = og.PathGeometric(si)
+    for x, y in [(0, 0), (1, 2), (3, 0)]:
+        s = space.allocState()
+        s.setX(x), s.setY(y), s.setYaw(0.0)
+        path.append(s)
+    with pytest.raises(ConfigError, match="DubinsStateSpace moves along curves"):
+        process_path(path, "kns-taut:margin=0.2", PathChecker(World(), si))
