@@ -13,7 +13,10 @@ asks only for these batched operations:
 ``motion_valid(A, B)``
     (S,) bool: the motions ``A[i] -> B[i]`` are valid;
 ``coords(P)``
-    an (N, k) float view of the states, for the KNS turning angles only.
+    an (N, k) float view of the states, for the KNS turning angles only;
+``exact``
+    True when a piece of a valid motion is always valid (an exact motion
+    check); otherwise the pieces a corner cut leaves are checked too.
 
 :class:`SpaceOps` answers them through an OMPL ``SpaceInformation``
 (``distance``, the space's ``interpolate``, ``checkMotion``), one state at a
@@ -47,6 +50,8 @@ class DiscWorldOps:
     bounds : (2, 2) array_like [m], optional
         Box the robot centre must stay in.
     """
+
+    exact = True  #: a piece of a valid motion is valid (the swept-disc check is exact)
 
     def __init__(self, discs=(), boxes=(), radius: float = 0.0, bounds=None):
         self.discs = np.asarray(discs, dtype=float).reshape(-1, 3)
@@ -95,6 +100,8 @@ class SpaceOps:
         ``f(s0, s1) -> bool`` replacing ``si.checkMotion`` (e.g. a check with
         grown obstacles for a margin).
     """
+
+    exact = False  #: pieces of valid motions are checked too (the motion check may sample states)
 
     def __init__(self, si, motion_valid=None):
         self.si = si

@@ -190,7 +190,8 @@ def _lattice_route(p, ops):
     du, dw = du[inside], dw[inside]
     a, b = ops.take(nodes, node[du]), ops.take(nodes, node[dw])
     ok = ops.motion_valid(a, b)
-    ok[(t[du] == 0) & (t[dw] == 0) & (pos[dw] == pos[du] + 1)] = True   # a piece of the path itself
+    if ops.exact:
+        ok[(t[du] == 0) & (t[dw] == 0) & (pos[dw] == pos[du] + 1)] = True   # a piece of the path itself
     length = np.where(ok, ops.distance(a, b), np.inf)
     best = np.full(n * levels, np.inf)
     best[np.flatnonzero(pos == 0)[t[pos == 0] == 0]] = 0.0
@@ -207,6 +208,8 @@ def _lattice_route(p, ops):
         if cand[k] < best[w]:
             best[w], prev[w] = cand[k], du[lo + k]
     goal = (n - 1) * levels + int(np.flatnonzero(LATTICE_LEVELS == 0)[0])
+    if not np.isfinite(best[goal]):  # possible only with a sampled motion check
+        return p
     chain = [goal]
     while prev[chain[-1]] >= 0:
         chain.append(prev[chain[-1]])
@@ -266,6 +269,10 @@ def _cut_corners(p, ops, tolerance: float):
     if not len(cut):
         return p
     pa, pb = ops.take(pa, np.flatnonzero(worth)), ops.take(pb, np.flatnonzero(worth))
+    if not ops.exact:
+        cut, pa, pb = _valid_pieces(p, ops, cut, pa, pb)
+        if not len(cut):
+            return p
     # order: original waypoints 0..n-1, then the cut pairs; a cut corner i+1 is replaced by its pair
     order = []
     slot = dict(zip((cut + 1).tolist(), range(len(cut))))
@@ -276,6 +283,37 @@ def _cut_corners(p, ops, tolerance: float):
         else:
             order += [n + k, n + len(cut) + k]
     return ops.take(ops.concat(p, pa, pb), order)
+
+
+def _valid_pieces(p, ops, cut, pa, pb):
+    """The cuts whose remaining pieces of the old segments are valid motions too.
+
+    With a sampled motion check a piece of a valid motion need not be valid.
+    Segment ``i -> i+1`` keeps the piece from its start (``pb`` of a cut corner
+    ``i``, else waypoint ``i``) to its end (``pa`` of a cut corner ``i + 1``);
+    both cuts next to an invalid piece are undone, until every piece is valid.
+    """
+    n = ops.count(p)
+    active = np.ones(len(cut), dtype=bool)
+    slot = np.full(n, -1)
+    slot[cut + 1] = np.arange(len(cut))
+    while active.any():
+        lo, hi = slot[:-1], slot[1:]
+        on_lo, on_hi = (lo >= 0) & active[lo], (hi >= 0) & active[hi]
+        pieces = np.flatnonzero(on_lo | on_hi)
+        start = ops.concat(ops.take(p, pieces), ops.take(pb, lo[pieces]))
+        end = ops.concat(ops.take(p, pieces + 1), ops.take(pa, hi[pieces]))
+        m = len(pieces)
+        first = np.where(on_lo[pieces], m + np.arange(m), np.arange(m))
+        last = np.where(on_hi[pieces], m + np.arange(m), np.arange(m))
+        bad = pieces[~ops.motion_valid(ops.take(start, first), ops.take(end, last))]
+        if not len(bad):
+            break
+        for k in np.concatenate([lo[bad], hi[bad]]):
+            if k >= 0:
+                active[k] = False
+    keep = np.flatnonzero(active)
+    return cut[keep], ops.take(pa, keep), ops.take(pb, keep)
 
 
 @register("kns-taut", needs_checker=True, interface="path",
