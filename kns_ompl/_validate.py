@@ -100,12 +100,13 @@ class Reader:
         return value
 
     def vector(self, data: Mapping, key: str, length: int, prefix: str = "",
-               default: Any = _MISSING) -> tuple[float, ...]:
+               default: Any = _MISSING, minimum: float | None = None,
+               maximum: float | None = None) -> tuple[float, ...]:
         value = self._get(data, key, prefix, default)
         where = self._where(prefix, key)
         if not isinstance(value, (list, tuple)) or len(value) != length:
             raise self.fail(where, f"expected a list of {length} numbers, got {_describe(value)}")
-        return tuple(self.check_number(v, f"{where}[{i}]") for i, v in enumerate(value))
+        return tuple(self.check_number(v, f"{where}[{i}]", minimum, maximum) for i, v in enumerate(value))
 
     def array(self, data: Mapping, key: str, prefix: str = "", default: Any = _MISSING) -> list:
         value = self._get(data, key, prefix, default)
@@ -128,28 +129,43 @@ class Reader:
 
 
 def parse_value(text: str):
-    """``"3"`` -> 3, ``"0.5"`` -> 0.5, ``"true"`` -> True, anything else stays a string."""
+    """``"3"`` -> 3, ``"0.5"`` -> 0.5, ``"true"`` -> True, anything else stays a string.
+
+    ``"nan"`` and ``"inf"`` become floats; whoever knows the field rejects them
+    (a post-processor's :class:`~kns_ompl.postprocess.Param`, ``--param``), so the
+    message can name it.
+    """
     low = text.strip().lower()
     if low in ("true", "false"):
         return low == "true"
     for cast in (int, float):
         try:
-            value = cast(text)
+            return cast(text)
         except ValueError:
             continue
-        if isinstance(value, float) and not math.isfinite(value):
-            raise KnsError(f"value {text!r} is not a finite number")
-        return value
     return text
 
 
+def ceil_significant(value: float, digits: int = 3) -> float:
+    """``value`` rounded up to ``digits`` significant digits (a limit to suggest that does fit).
+
+    >>> ceil_significant(1.41464)
+    1.42
+    """
+    if not (math.isfinite(value) and value > 0):
+        return value
+    scale = 10.0 ** (math.floor(math.log10(value)) - digits + 1)
+    return float(f"{math.ceil(value / scale - 1e-9) * scale:.{digits}g}")
+
+
 def _type_name(value) -> str:
+    """What ``value`` is, with the value itself when it is short: ``"a string 'big'"``."""
     if isinstance(value, bool):
-        return "a boolean"
+        return f"a boolean ({str(value).lower()})"
     if isinstance(value, (int, float)):
-        return "a number"
+        return f"a number ({value!r})"
     if isinstance(value, str):
-        return "a string"
+        return f"a string ({value[:40]!r}{'...' if len(value) > 40 else ''})"
     if isinstance(value, (list, tuple)):
         return "a list"
     if isinstance(value, Mapping):

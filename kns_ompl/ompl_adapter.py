@@ -171,7 +171,9 @@ def make_problem(scenario: Scenario, world: World | None = None, motion: str = "
     si = setup.getSpaceInformation()
     checker = FclStateValidityChecker(si, world)
     setup.setStateValidityChecker(checker)
-    si.setStateValidityCheckingResolution(world.resolution / space.getMaximumExtent())
+    # OMPL takes the spacing as a fraction of the extent in (0, 1); a spacing wider than half the
+    # world checks at half the extent (finer than asked, never coarser)
+    si.setStateValidityCheckingResolution(min(world.resolution / space.getMaximumExtent(), 0.5))
     validator = None
     if motion == "exact":
         validator = ExactMotionValidator(si, world)
@@ -372,7 +374,7 @@ def states_to_path(si: ob.SpaceInformation, states) -> og.PathGeometric:
 
 
 def motion_check_states(space: ob.StateSpace, waypoints, count_factor: int | None = None) -> np.ndarray:
-    """The states ``PathGeometric.check()`` tests along ``waypoints``, as an (M, d) array.
+    """The states ``PathGeometric.check()`` tests along ``waypoints`` with OMPL's sampled validator, (M, d).
 
     OMPL's check tests the first state, then each motion with the
     ``DiscreteMotionValidator``: its end state and the states at ``j / nd`` of
@@ -403,7 +405,9 @@ def motion_check_states(space: ob.StateSpace, waypoints, count_factor: int | Non
 
 
 def check_path(world: World, space: ob.StateSpace, waypoints, count_factor: int | None = None) -> bool:
-    """``PathGeometric.check()`` for a path checked by :class:`FclStateValidityChecker`, vectorised.
+    """``PathGeometric.check()`` under OMPL's sampled motion validator (``make_problem(..., motion="sampled")``).
+
+    For the default exact validator, ``check()`` is :meth:`World.path_valid`.
 
     Tests exactly the states OMPL tests (:func:`motion_check_states`) with
     :meth:`World.states_valid`, the checker's own rule, at once instead of one
@@ -442,6 +446,8 @@ def seed_ompl(seed: int) -> None:
     seed still takes effect (the same seed gives the same samples again), so
     the message is silenced here.
     """
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 1 <= seed <= 2**64 - 1:
+        raise ConfigError(f"seed must be an integer between 1 and 2**64 - 1 (OMPL's seeds), got {seed!r}")
     previous = ou.getLogLevel()
     ou.setLogLevel(ou.LOG_NONE)
     try:
