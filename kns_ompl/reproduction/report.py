@@ -116,7 +116,10 @@ def _summary(results: dict, validation: dict | None) -> str:
         f"{_pct(gaps['kns'])} % (KNS) longer than the exact shortest collision-free path (the optimality gap). "
         f"OMPL's `simplifyMax` gets to {_pct(gaps['ompl-max'])} %, but it pulls the path tight against the "
         f"obstacles: clearance {av['ompl-max']['min_clearance_analytic'] * 1000:+.1f} mm at worst, colliding in "
-        f"{n - av['ompl-max']['collision_free_analytic']} of {n} by the analytic check.",
+        f"{n - av['ompl-max']['collision_free_analytic']} of {n} by the analytic check. `kns-taut` (KNS, then "
+        f"pulled taut with exact motion checks) gets to {_pct(gaps['kns-taut'])} % and is collision-free in "
+        f"{av['kns-taut']['collision_free_analytic']} of {n}; the rest of its gap is the APF's route, which it "
+        f"keeps (see docs/path-quality.md).",
     ]
     if validation:
         v = validation
@@ -181,6 +184,9 @@ def _setup(results: dict, info: dict) -> str:
         f"{', '.join(f'{k} = {v:g}' for k, v in m['kns-safe']['params'].items() if k not in ('rule', 'threshold'))}"
         ": it drops a waypoint only where the shortcut is a valid motion, and (passes = 0) repeats passes on "
         "its own output until one drops nothing.",
+        "- **KNS-taut**: registry entry `kns-taut` with its defaults: KNS, then a deterministic tightening "
+        "(farthest valid shortcuts, corner cuts by multisection on exact motion validity) that pulls the path "
+        "taut while passing every obstacle on the same side (docs/postprocessors.md, kns-taut).",
         f"- **OMPL**: {ompl}: OMPL's own `PathSimplifier` operations with OMPL's defaults, on the same FCL "
         f"world; the randomised ones run after seeding OMPL's RNG with {s['seed']}.",
         "- **Measures** (`docs/metrics.md`): the paper gives no formula for any Table 5 measure, so each has one "
