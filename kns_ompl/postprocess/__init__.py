@@ -127,8 +127,9 @@ def apply(name: str, path, checker: PathChecker | None = None, **params) -> np.n
     """Run post-processor ``name`` on an (N, d) waypoint array; returns a new (M, d) array.
 
     ``name`` may carry parameters (``"rdp:epsilon=0.5"``); keyword ``params``
-    override them. ``path`` is validated first (:class:`PathError` for a
-    wrong shape or a NaN/infinite coordinate) and never modified.
+    override them. ``path`` is validated once, first (:class:`PathError`
+    for a ragged, non-numeric, complex or wrongly shaped array, or a
+    NaN/infinite coordinate) and never modified.
     """
     from ..ompl_adapter import as_waypoints
 
@@ -140,6 +141,8 @@ def apply(name: str, path, checker: PathChecker | None = None, **params) -> np.n
     arr = as_waypoints(path)
     if pp.needs_checker and checker is None:
         raise ConfigError(f"post-processor {pp.name} needs a PathChecker (collision world / OMPL problem)")
+    if pp.fn.__module__.startswith(__name__ + "."):  # built-ins: never modify, return new valid arrays
+        return pp.fn(arr, checker, **values)
     out = pp.fn(np.array(arr, dtype=float, copy=True), checker, **values)
     return np.array(as_waypoints(out, arr.shape[1] or None), dtype=float)
 
@@ -170,9 +173,15 @@ def process_path(path, name: str, checker: PathChecker, in_place: bool = False, 
 def warm_up() -> None:
     """Run every post-processor that needs no world once on a tiny path.
 
-    Loads (or compiles) the numba kernels, so that timing a first real call
-    does not measure the compilation.
+    Loads numba and the compiled kernels (from the cache in
+    :func:`._jit.cache_dir`, compiling them the first time), so that every
+    later call, small paths included, runs them and no timed call measures
+    the loading. Without it, only paths of at least
+    :data:`._jit.JIT_MIN_WAYPOINTS` waypoints load them.
     """
+    from ._jit import load
+
+    load()
     tiny = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [2.0, 1.0]])
     for name in names():
         if not get(name).needs_checker:

@@ -8,17 +8,17 @@ are always kept.
 Turning angle (paper eq. 7-10), for interior waypoint ``P_i``::
 
     u = P_a - P_i,   v = P_i - P_b
-    theta_i = arccos(clip(u.v / sqrt(|u|^2 |v|^2), -1, 1))     [deg]
+    theta_i = angle between u and v = atan2(|u x v|, u . v)      [deg]
 
 where ``P_a`` / ``P_b`` are the nearest waypoints before / after ``P_i``
 that differ from it (``a = i-1`` and ``b = i+1`` unless waypoints repeat),
 so a straight continuation gives 0 deg and a U-turn 180 deg, and a corner
-keeps its angle when its vertex is repeated.  (The
-denominator is evaluated as one square root of the product, which makes
-straight and reversed diagonal grid steps exactly 0 and 180 deg.  A 45 deg
-grid turn still evaluates to 45.00000000000001 deg and 90/135 deg turns to
-exactly 90.0/135.0, so a threshold of exactly 45 puts 45 deg turns on the
-"greater" side.)
+keeps its angle when its vertex is repeated. The paper writes the angle as
+``arccos(u.v / (|u| |v|))``; ``atan2`` of the cross and dot products is the
+same angle, accurate to ~1e-16 rad everywhere (arccos loses half the digits
+near 0 and 180 deg). ``u`` and ``v`` are first scaled by powers of two
+(exact) so no product overflows or underflows: the angle is the same at any
+scale, subnormal to 1e308. Grid turns come out exact: 45.0, 90.0, 135.0.
 
 The paper contradicts itself on the keep/drop direction, so both readings
 are offered (see :data:`RULES`):
@@ -29,21 +29,25 @@ are offered (see :data:`RULES`):
     drop ``P_i`` iff ``theta_i <= threshold``, i.e. keep iff
     ``theta_i > threshold``.
 
+Ties: ``theta_i <= threshold`` is evaluated as
+``theta_i <= threshold + ANGLE_TOL_DEG`` (1e-9 deg), so an angle that is
+exactly the threshold (a 45 deg grid corner at threshold 45, however its
+coordinates round) follows the rule as stated.
+
 Implementations
 ---------------
 ``_kns_mask_numpy``
-    Vectorised numpy reference using ``arccos`` exactly as eq. 10.
+    Vectorised numpy reference: every angle by atan2, then the comparison.
 ``_kns_mask_jit``
     Compiled single pass (numba, see :mod:`._jit`) that classifies each
-    waypoint without arccos/sqrt/division by comparing ``c|c|`` with
-    ``cos(t)|cos(t)|`` (see the comment block above ``_kns_classify_2d``);
-    waypoints whose cosine lies within ``_COS_BAND`` of ``cos(t)`` (and
-    those next to a repeated waypoint, and extreme ones) get their cosine
-    recomputed bit-identically to the reference and are decided by the
-    reference ``arccos`` expression, so the mask is *exactly* the reference
-    mask.
-:func:`kns_mask` dispatches to the compiled loop when numba is available
-and not disabled (``KNS_OMPL_DISABLE_JIT=1``), else to the numpy reference.
+    waypoint without trigonometry by comparing ``c|c|`` with ``cos(t)|cos(t)|``
+    (see the comment block above ``_kns_classify_2d``); waypoints whose cosine
+    lies within ``_COS_BAND`` of the boundary (and those next to a repeated
+    waypoint, and extreme ones) get the reference angle, computed with the
+    reference's operations, so the mask is *exactly* the reference mask.
+:func:`kns_mask` and :func:`kns_rows` use the compiled pass when
+:func:`._jit.use_compiled` says so (large paths, or once numba is loaded),
+else the numpy reference.
 
 Degenerate and extreme inputs
 -----------------------------
@@ -53,17 +57,11 @@ Degenerate and extreme inputs
   Only a waypoint with no distinct neighbour on one side (a repeat of the
   first or last waypoint, or an all-equal path) gets 0 deg (no turn): kept
   under ``"pseudocode"``, dropped under ``"text"``.
-* Steps so short that ``|u|^2 |v|^2`` underflows below the smallest normal
-  float (``|u| |v|`` below ~1e-154) are handled like overflow below: the
-  path is rescaled by a power of two and recomputed.  (Only if the rescaled
-  product is still exactly 0, for paths mixing ~1e-160 steps with ~1e150
-  coordinates, does such a waypoint get 0 deg.)
+* Steps so long that a coordinate difference overflows (coordinates of
+  opposite sign near 1e308) are handled by rescaling a private copy of the
+  whole path by an exact power of two and recomputing.
 * Non-finite coordinates raise ``ValueError`` naming the first offending
   waypoint index.
-* Steps so long that ``|u|^2 |v|^2`` overflows (``|u| |v|`` above ~1e154)
-  are handled by rescaling a private copy of the whole path by an exact
-  power of two (angles are scale invariant) and recomputing, so no NaN is
-  ever produced.
 """
 
 from __future__ import annotations
@@ -74,14 +72,17 @@ from typing import Any
 
 import numpy as np
 
-from ._jit import USE_JIT, jit
+from . import _jit
+from ._jit import kernel
 
 __all__ = [
+    "ANGLE_TOL_DEG",
     "DEFAULT_THRESHOLD_DEG",
     "RULES",
     "THRESHOLD_RANGE_DEG",
     "turning_angles",
     "kns_mask",
+    "kns_rows",
     "kns_indices",
     "kns_mask_iterated",
 ]
@@ -96,18 +97,18 @@ DEFAULT_THRESHOLD_DEG = 30.0
 THRESHOLD_RANGE_DEG = (0.0, 180.0)
 #: Valid names of the keep/drop rule.
 RULES = ("pseudocode", "text")
-#: Half-width of the cosine band [-] (cosine is dimensionless) around
-#: cos(threshold) inside which the fast path defers to the arccos reference.
-#: The reference's own rounding moves its boundary by < ~2e-15, so 1e-12 is a
-#: wide safety margin while catching almost no elements of real paths.
-_COS_BAND = 1e-12
-#: Target binary exponent of max |coordinate| after rescaling [-]:
-#: 2**240 keeps |u|^2 |v|^2 (< d^2 * 2**964) finite for any d < 2**29.
-_RESCALE_EXP = 240
-#: Smallest positive normal float64 [length^4]: on a first attempt a product
-#: |u|^2 |v|^2 below it (underflow, or subnormal with lost precision) makes
-#: the kernel rescale the path.
-_TINY = float(np.finfo(np.float64).tiny)
+#: Tolerance [deg] of the tie: ``theta <= threshold`` is evaluated as
+#: ``theta <= threshold + ANGLE_TOL_DEG``.  Far above the angle's rounding
+#: error (~1e-14 deg), far below any meaningful threshold difference.
+ANGLE_TOL_DEG = 1e-9
+#: Half-width of the cosine band [-] around cos(threshold + tolerance) inside
+#: which the compiled pass defers to the reference angle.  The pass's own
+#: rounding (a few ulp of c|c|) is far below it; real paths have almost no
+#: waypoint inside it.
+_COS_BAND = 1e-9
+#: Target binary exponent of max |coordinate| after rescaling a path whose
+#: coordinate differences overflow [-]: differences then stay below 2**1021.
+_RESCALE_EXP = 1020
 
 
 # --------------------------------------------------------------------------
@@ -122,9 +123,15 @@ def _as_path(path: Any) -> np.ndarray:
     Raises
     ------
     ValueError
-        If the array is not 2-D, has fewer than 2 columns or is not real.
+        If the array is ragged, not 2-D, has fewer than 2 columns or is not
+        real (complex, strings, objects).
     """
-    arr = np.asarray(path)
+    try:
+        arr = np.asarray(path)
+    except ValueError:
+        raise ValueError("path must be a 2-D array of shape (N, d); got a ragged sequence") from None
+    if arr.dtype.kind not in "biuf":
+        raise ValueError(f"path must be real-valued; got dtype {arr.dtype}")
     if arr.ndim != 2:
         raise ValueError(
             f"path must be a 2-D array of shape (N, d); got ndim={arr.ndim}"
@@ -133,23 +140,24 @@ def _as_path(path: Any) -> np.ndarray:
         raise ValueError(
             f"path must have d >= 2 coordinates per waypoint; got d={arr.shape[1]}"
         )
-    if arr.dtype.kind not in "biuf":
-        raise ValueError(f"path must be real-valued; got dtype {arr.dtype}")
     return np.ascontiguousarray(arr, dtype=np.float64)
 
 
 def _first_nonfinite_numpy(p: np.ndarray) -> int:
     """Index of the first waypoint with a NaN/inf coordinate, or -1."""
-    if p.size == 0 or (math.isfinite(p.max()) and math.isfinite(p.min())):
-        return -1  # max/min propagate NaN and expose +-inf, no temporaries
-    ok = np.isfinite(p).all(axis=1)
-    if ok.all():
+    if p.size == 0 or np.isfinite(p).all():
         return -1
-    return int(np.argmin(ok))
+    return int(np.argmin(np.isfinite(p).all(axis=1)))
 
 
 def _raise_nonfinite(index: int) -> None:
     raise ValueError(f"path waypoint {index} has a non-finite coordinate")
+
+
+def _check_finite(p: np.ndarray) -> None:
+    bad = _first_nonfinite_numpy(p)
+    if bad >= 0:
+        _raise_nonfinite(bad)
 
 
 def _check_threshold(threshold_deg: Any) -> float:
@@ -177,90 +185,91 @@ def _check_rule(rule: Any) -> bool:
 
 
 def _rescaled(p: np.ndarray) -> np.ndarray:
-    """Copy of ``p`` scaled by a power of two so max |coord| ~ 2**240.
-
-    ``np.ldexp`` is exact for any exponent (also from subnormal inputs).
-    """
-    m = float(np.max(np.abs(p)))
-    _, e = math.frexp(m)
+    """Copy of ``p`` scaled by a power of two so max |coord| < 2**1020 (``np.ldexp`` is exact)."""
+    _, e = math.frexp(float(np.max(np.abs(p))))
     return np.ldexp(p, _RESCALE_EXP - e)
 
 
 # --------------------------------------------------------------------------
 # Numpy reference
 # --------------------------------------------------------------------------
-def _cosines_numpy(p: np.ndarray, strict: bool = True):
-    """Cosines of the turning angles, reference arithmetic.
+def _normalised_steps(p: np.ndarray):
+    """Steps ``D_j = P_{j+1} - P_j``, each scaled by ``2**-e_j`` so its largest |component| is in [0.5, 1).
 
-    Parameters
-    ----------
-    p : (N, d) float64 ndarray, N >= 3, finite.
-    strict : bool, default True
-        First attempt: report ``retry`` on overflow *and* underflow.  On the
-        second attempt (rescaled path) ``False``: a product ``|u|^2 |v|^2``
-        that is still 0 gives 0 deg.
-
-    Returns
-    -------
-    c : (N-2,) float64 ndarray
-        ``u.v / sqrt(|u|^2 |v|^2)``, unclipped, with ``u`` / ``v`` the steps
-        to the nearest distinct neighbours; 1.0 where ``zero_angle``.  (One
-        square root of the product, so e.g. a straight diagonal grid step
-        gives exactly 1.0.)
-    zero_angle : (N-2,) bool ndarray
-        No distinct neighbour on one side, or ``sqrt(|u|^2 |v|^2) == 0``.
-    retry : bool
-        ``strict`` and some waypoint with distinct neighbours on both sides
-        has a non-finite ``u.v`` or ``|u|^2 |v|^2``, or one below ``_TINY``
-        (result unusable: rescale and call again with ``strict=False``).
+    Returns ``(D, nonzero)`` ((N-1, d) and (N-1,) bool), or ``None`` when a
+    difference is not finite (a non-finite coordinate, or an overflow).  The
+    scaling is exact, so angles between the scaled steps are the angles
+    between the steps, with no overflow or underflow in their products.
     """
-    with np.errstate(all="ignore"):  # overflow/underflow are detected and handled
-        # Step vectors D_j = P_{j+1} - P_j, column by column (contiguous).
-        # With a / b the last / first non-zero step before / after P_i,
-        # u_i = -D_a and v_i = -D_b exactly, so u.v = D_a.D_b and
-        # |u|^2 = |D_a|^2 bit for bit (negation is exact).
-        cols = [np.diff(p[:, k]) for k in range(p.shape[1])]
-        sq = cols[0] * cols[0]
-        nonzero = cols[0] != 0.0
-        for dk in cols[1:]:  # explicit column order, mirrored by the loops
-            sq += dk * dk
-            nonzero |= dk != 0.0
-        if nonzero.all():  # no repeated waypoint: a = i-1, b = i
-            a, b, both = slice(None, -1), slice(1, None), np.True_
-        else:  # forward / backward fill of the last / next non-zero step
-            m = nonzero.shape[0]
-            steps = np.arange(m)
-            last = np.maximum.accumulate(np.where(nonzero, steps, -1))[:-1]
-            first = np.minimum.accumulate(np.where(nonzero, steps, m)[::-1])[::-1][1:]
-            both = (last >= 0) & (first < m)
-            a, b = np.where(both, last, 0), np.where(both, first, 0)
-        dot = cols[0][a] * cols[0][b]
-        for dk in cols[1:]:
-            dot += dk[a] * dk[b]
-        r = sq[a] * sq[b]
-        bad = ~(np.isfinite(dot) & (r >= _TINY) & (r < math.inf))
-        retry = bool(strict and (bad & both).any())
-        den = np.sqrt(r)
-        zero_angle = (den == 0.0) | ~both
-        c = np.divide(dot, den, out=np.ones_like(dot), where=~zero_angle)
-    return c, zero_angle, retry
+    with np.errstate(over="ignore", invalid="ignore"):
+        D = np.diff(p, axis=0)
+        m = np.abs(D).max(axis=1)
+    if not math.isfinite(m.max()):
+        return None
+    return np.ldexp(D, -np.frexp(m)[1][:, None]), m != 0.0
 
 
-def _theta_deg_from_cos(c: np.ndarray) -> np.ndarray:
-    """Reference angle [deg] from cosines (eq. 10, cosine clipped to [-1, 1])."""
-    return np.degrees(np.arccos(np.clip(c, -1.0, 1.0)))
+def _angle_parts_numpy(p: np.ndarray):
+    """``(|u x v|, u . v)`` of the scaled steps at every interior waypoint of ``p`` (N >= 3), or None.
+
+    ``u`` / ``v`` are the scaled steps to the nearest distinct neighbours;
+    ``(0, 1)`` (0 deg) where there is none on one side. ``|u x v|`` is the
+    square root of the sum of the squared 2x2 minors (the cross product's
+    norm in any dimension). None: see :func:`_normalised_steps`.
+    """
+    steps = _normalised_steps(p)
+    if steps is None:
+        return None
+    D, nonzero = steps
+    if nonzero.all():  # no repeated waypoint: a = i-1, b = i
+        A, B, both = D[:-1], D[1:], None
+    else:  # forward / backward fill of the last / next non-zero step
+        m = nonzero.shape[0]
+        idx = np.arange(m)
+        last = np.maximum.accumulate(np.where(nonzero, idx, -1))[:-1]
+        first = np.minimum.accumulate(np.where(nonzero, idx, m)[::-1])[::-1][1:]
+        both = (last >= 0) & (first < m)
+        A, B = D[np.where(both, last, 0)], D[np.where(both, first, 0)]
+    d = p.shape[1]
+    dot = A[:, 0] * B[:, 0]
+    for k in range(1, d):
+        dot += A[:, k] * B[:, k]
+    if d == 2:
+        cross = np.abs(A[:, 0] * B[:, 1] - A[:, 1] * B[:, 0])
+    else:
+        w2 = np.zeros(len(A))
+        for i in range(d):
+            for j in range(i + 1, d):
+                c = A[:, i] * B[:, j] - A[:, j] * B[:, i]
+                w2 += c * c
+        cross = np.sqrt(w2)
+    if both is not None:
+        cross[~both] = 0.0
+        dot[~both] = 1.0
+    return cross, dot
+
+
+def _theta_deg(cross: np.ndarray, dot: np.ndarray) -> np.ndarray:
+    """Angle [deg] in [0, 180] from ``|u x v|`` and ``u . v``."""
+    return np.degrees(np.arctan2(cross, dot))
+
+
+def _keep(theta: np.ndarray, t: float, text: bool) -> np.ndarray:
+    """The rule: ``theta <= t`` (with the tie tolerance) keeps under "pseudocode", drops under "text"."""
+    le = theta <= t + ANGLE_TOL_DEG
+    return ~le if text else le
 
 
 def _turning_angles_checked(p: np.ndarray) -> np.ndarray:
-    """Turning angles [deg] of a validated, finite ``(N, d)`` path."""
+    """Turning angles [deg] of an ``(N, d)`` float path; ValueError on a non-finite coordinate."""
     if p.shape[0] < 3:
+        _check_finite(p)
         return np.zeros(0, dtype=np.float64)
-    c, zero_angle, retry = _cosines_numpy(p)
-    if retry:
-        c, zero_angle, _ = _cosines_numpy(_rescaled(p), strict=False)
-    theta = _theta_deg_from_cos(c)
-    theta[zero_angle] = 0.0
-    return theta
+    parts = _angle_parts_numpy(p)
+    if parts is None:
+        _check_finite(p)
+        parts = _angle_parts_numpy(_rescaled(p))
+    return _theta_deg(*parts)
 
 
 def turning_angles(path: Any) -> np.ndarray:
@@ -277,21 +286,29 @@ def turning_angles(path: Any) -> np.ndarray:
         ``theta[i-1]`` is the angle [deg] at waypoint ``i`` between
         ``u = P_a - P_i`` and ``v = P_i - P_b``, ``P_a`` / ``P_b`` the
         nearest waypoints before / after it that differ from ``P_i``: 0 for
-        a straight continuation, 90 for a right angle, 180 for a U-turn.
-        The cosine is clipped to [-1, 1]; a waypoint with no distinct
-        neighbour on one side gives 0.  Never NaN.
+        a straight continuation, 90 for a right angle, 180 for a U-turn;
+        ``atan2(|u x v|, u . v)``, accurate to ~1e-16 rad at any scale.
+        A waypoint with no distinct neighbour on one side gives 0.  Never NaN.
 
     Raises
     ------
     ValueError
         Bad shape/dtype, or a non-finite coordinate (message names the first
         offending waypoint index).
+
+    Examples
+    --------
+    >>> turning_angles([[0, 0], [1, 0], [2, 1], [2, 2]]).tolist()
+    [45.0, 45.0]
     """
-    p = _as_path(path)
-    bad = _first_nonfinite_numpy(p)
-    if bad >= 0:
-        _raise_nonfinite(bad)
-    return _turning_angles_checked(p)
+    return _turning_angles_checked(_as_path(path))
+
+
+def _kns_keep_numpy(p: np.ndarray, t: float, text: bool) -> np.ndarray:
+    """(N,) bool keep-mask of an (N >= 3, d) float path, numpy reference."""
+    mask = np.ones(p.shape[0], dtype=bool)
+    mask[1:-1] = _keep(_turning_angles_checked(p), t, text)
+    return mask
 
 
 def _kns_mask_numpy(
@@ -301,35 +318,28 @@ def _kns_mask_numpy(
     p = _as_path(path)
     t = _check_threshold(threshold_deg)
     text = _check_rule(rule)
-    bad = _first_nonfinite_numpy(p)
-    if bad >= 0:
-        _raise_nonfinite(bad)
-    n = p.shape[0]
-    mask = np.ones(n, dtype=bool)
-    if n < 3:
-        return mask
-    le = _turning_angles_checked(p) <= t
-    mask[1:-1] = ~le if text else le
-    return mask
+    if p.shape[0] < 3:
+        _check_finite(p)
+        return np.ones(p.shape[0], dtype=bool)
+    return _kns_keep_numpy(p, t, text)
 
 
 # --------------------------------------------------------------------------
 # Compiled single pass
 # --------------------------------------------------------------------------
-# The compiled path never evaluates arccos (nor sqrt/division) for most
+# The compiled path evaluates no trigonometry (nor sqrt/division) for most
 # waypoints.  With g = dot*|dot| and r = |u|^2 |v|^2 (so g/r = c|c|, monotone
-# in the cosine c), waypoint i is classified in one vectorisable pass:
-#   g > h_hi*r  ->  c > cos(t) + band  ->  theta < t   (definitely "le")
-#   g < h_lo*r  ->  c < cos(t) - band  ->  theta > t   (definitely "gt")
+# in the cosine c), and c_b = cos(threshold + ANGLE_TOL_DEG), waypoint i is
+# classified in one vectorisable pass:
+#   g > h_hi*r  ->  c > c_b + band  ->  theta < t + tol  (definitely "le")
+#   g < h_lo*r  ->  c < c_b - band  ->  theta > t + tol  (definitely "gt")
 #   otherwise (or r outside [_R_MIN, _R_MAX]: a repeated neighbour (r = 0),
-#   tiny, huge, non-finite)  ->  "ambiguous": its cosine is recomputed with
-#   exactly the reference operations, between its nearest distinct
-#   neighbours, and decided by the reference arccos expression.
+#   tiny, huge, non-finite)  ->  "ambiguous": its (|u x v|, u . v) is
+#   recomputed with exactly the reference operations, between its nearest
+#   distinct neighbours, and decided by the reference atan2 expression.
 # The pass compares the immediate neighbours only (branch-free, so it
 # vectorises); that is the reference definition wherever neither adjacent
 # step is zero, and every waypoint next to a zero step has r = 0.
-# The rounding errors of g and r (a few ulp) are far below the band, so the
-# definite decisions agree with the reference by a wide margin.
 
 #: Range [length^4] of r = |u|^2 |v|^2 in which g and h*r are normal floats
 #: with full relative precision; outside it the waypoint is re-checked.
@@ -341,10 +351,10 @@ _AMBIGUOUS = 2
 
 def _quiet_fallback():
     """Silence float warnings only when the loops run as plain Python."""
-    return contextlib.nullcontext() if USE_JIT else np.errstate(all="ignore")
+    return contextlib.nullcontext() if _jit.loaded() else np.errstate(all="ignore")
 
 
-@jit
+@kernel
 def _kns_classify_2d(x, h_lo, h_hi, text, out):  # pragma: no cover - jitted
     """Classify interior waypoints of a flattened (N, 2) path; see above.
 
@@ -371,7 +381,7 @@ def _kns_classify_2d(x, h_lo, h_hi, text, out):  # pragma: no cover - jitted
     return n_amb
 
 
-@jit
+@kernel
 def _kns_classify_nd(x, d, h_lo, h_hi, text, out):  # pragma: no cover - jitted
     """Same as ``_kns_classify_2d`` for a flattened (N, d) path, any d."""
     n = x.shape[0] // d
@@ -400,7 +410,7 @@ def _kns_classify_nd(x, d, h_lo, h_hi, text, out):  # pragma: no cover - jitted
     return n_amb
 
 
-@jit
+@kernel
 def _same_waypoint(x, d, j):  # pragma: no cover - jitted
     """True when the step from waypoint ``j`` to ``j + 1`` is zero."""
     for k in range(d * j, d * j + d):
@@ -409,81 +419,95 @@ def _same_waypoint(x, d, j):  # pragma: no cover - jitted
     return True
 
 
-@jit
-def _kns_exact_cos(x, d, idx, c_out, strict):  # pragma: no cover - jitted
-    """Reference cosines (bit-identical to ``_cosines_numpy``) at ``idx``.
+@kernel
+def _scaled_step(x, d, j, out):  # pragma: no cover - jitted
+    """``out`` = step ``P_{j+1} - P_j`` scaled as in ``_normalised_steps``; False if not finite."""
+    m = 0.0
+    for k in range(d):
+        t = x[d * j + d + k] - x[d * j + k]
+        out[k] = t
+        a = abs(t)
+        if not a < math.inf:
+            return False
+        if a > m:
+            m = a
+    e = math.frexp(m)[1]
+    for k in range(d):
+        out[k] = math.ldexp(out[k], -e)
+    return True
 
-    ``idx`` (increasing) are waypoint indices of a flattened (N, d) path.
-    Each waypoint is measured to its nearest distinct neighbours; all
-    copies of a repeated waypoint form one run, found once (O(N) in total).
-    Writes 1.0 where there is no distinct neighbour on one side (or, with
-    ``strict`` false, where ``|u|^2 |v|^2`` is 0).  Returns False as soon as
-    a non-finite coordinate next to an ``idx`` waypoint, a non-finite
-    intermediate (overflow) or, with ``strict``, a product below ``_TINY``
-    (underflow) is met.
+
+@kernel
+def _kns_exact_parts(x, d, idx, cross_out, dot_out, a, b):  # pragma: no cover - jitted
+    """Reference ``(|u x v|, u . v)`` (bit-identical to ``_angle_parts_numpy``) at waypoints ``idx``.
+
+    ``idx`` (increasing) are waypoint indices of a flattened (N, d) path;
+    ``a`` / ``b`` are scratch of length d.  Each waypoint is measured to its
+    nearest distinct neighbours; all copies of a repeated waypoint form one
+    run, found once (O(N) in total).  Returns False as soon as a step is not
+    finite (a non-finite coordinate or an overflow).
     """
     n = x.shape[0] // d
     run_end = -1
-    c = 1.0
+    cr = 0.0
+    dt = 1.0
     for m in range(idx.shape[0]):
         i = idx[m]
-        for k in range(d * (i - 1), d * (i + 2)):
-            if not abs(x[k]) < math.inf:
-                return False
-        if i > run_end:  # a new run: its bounds and its cosine
+        if i > run_end:  # a new run: its bounds and its angle
             lo = i
             while lo > 0 and _same_waypoint(x, d, lo - 1):
                 lo -= 1
             run_end = i
             while run_end < n - 1 and _same_waypoint(x, d, run_end):
                 run_end += 1
-            c = 1.0
+            cr = 0.0
+            dt = 1.0
             if lo > 0 and run_end < n - 1:
-                ja = d * (lo - 1)  # step D_a = P_lo - P_{lo-1}
-                jb = d * run_end  # step D_b = P_{run_end+1} - P_run_end
-                ua = x[ja + d] - x[ja]
-                vb = x[jb + d] - x[jb]
-                dot = ua * vb
-                nu2 = ua * ua
-                nv2 = vb * vb
+                if not (_scaled_step(x, d, lo - 1, a) and _scaled_step(x, d, run_end, b)):
+                    return False
+                dt = a[0] * b[0]
                 for k in range(1, d):
-                    ua = x[ja + d + k] - x[ja + k]
-                    vb = x[jb + d + k] - x[jb + k]
-                    dot += ua * vb
-                    nu2 += ua * ua
-                    nv2 += vb * vb
-                r = nu2 * nv2
-                if not (abs(dot) < math.inf and r < math.inf):
-                    return False
-                if strict and r < _TINY:
-                    return False
-                den = math.sqrt(r)
-                if den != 0.0:
-                    c = dot / den
-        c_out[m] = c
+                    dt += a[k] * b[k]
+                if d == 2:
+                    cr = abs(a[0] * b[1] - a[1] * b[0])
+                else:
+                    w2 = 0.0
+                    for k in range(d):
+                        for q in range(k + 1, d):
+                            c = a[k] * b[q] - a[q] * b[k]
+                            w2 += c * c
+                    cr = math.sqrt(w2)
+        cross_out[m] = cr
+        dot_out[m] = dt
     return True
 
 
-def _kns_mask_jit(
-    path: Any, threshold_deg: float = DEFAULT_THRESHOLD_DEG, rule: str = "pseudocode"
-) -> np.ndarray:
-    """Compiled implementation of :func:`kns_mask` (same result, faster).
+@kernel
+def _gather_rows(x, d, keep, out):  # pragma: no cover - jitted
+    """Copy the rows ``i`` with ``keep[i]`` of a flattened (N, d) path into flat ``out``, in order."""
+    m = 0
+    for i in range(keep.shape[0]):
+        if keep[i]:
+            for k in range(d):
+                out[m + k] = x[d * i + k]
+            m += d
+    return m // d
 
-    Without numba the same loops run as plain Python (slow, still correct).
-    """
-    p = _as_path(path)
-    t = _check_threshold(threshold_deg)
-    text = _check_rule(rule)
+
+def _gather(p: np.ndarray, keep: np.ndarray) -> np.ndarray:
+    """Rows of the C-contiguous (N, d) ``p`` where the (N,) uint8 ``keep`` is 1, by the compiled copy loop."""
+    out = np.empty((int(np.count_nonzero(keep)), p.shape[1]))
+    _gather_rows(p.reshape(-1), p.shape[1], keep, out.reshape(-1))
+    return out
+
+
+def _kns_keep_compiled(p: np.ndarray, t: float, text: bool) -> np.ndarray:
+    """(N,) uint8 keep-mask (0/1) of an (N >= 3, d) float path: the compiled pass."""
     n, d = p.shape
-    if n < 3:
-        bad = _first_nonfinite_numpy(p)
-        if bad >= 0:
-            _raise_nonfinite(bad)
-        return np.ones(n, dtype=bool)
-    c_t = math.cos(math.radians(t))
-    c_lo, c_hi = c_t - _COS_BAND, c_t + _COS_BAND
+    c_b = math.cos(math.radians(min(t + ANGLE_TOL_DEG, 180.0)))
+    c_lo, c_hi = c_b - _COS_BAND, c_b + _COS_BAND
     h_lo, h_hi = c_lo * abs(c_lo), c_hi * abs(c_hi)
-    for attempt in range(2):
+    for _attempt in range(2):
         x = p.reshape(-1)
         out = np.empty(n, dtype=np.uint8)
         with _quiet_fallback():
@@ -493,20 +517,34 @@ def _kns_mask_jit(
                 n_amb = _kns_classify_nd(x, d, h_lo, h_hi, text, out)
         out[0] = out[n - 1] = 1
         if n_amb == 0:
-            break
+            return out
         idx = np.flatnonzero(out == _AMBIGUOUS)
-        c = np.empty(idx.shape[0], dtype=np.float64)
+        cross, dot = np.empty(idx.shape[0]), np.empty(idx.shape[0])
         with _quiet_fallback():
-            finite = _kns_exact_cos(x, d, idx, c, attempt == 0)
+            finite = _kns_exact_parts(x, d, idx, cross, dot, np.empty(d), np.empty(d))
         if finite:
-            le = _theta_deg_from_cos(c) <= t
-            out[idx] = ~le if text else le
-            break
-        bad = _first_nonfinite_numpy(p)
-        if bad >= 0:
-            _raise_nonfinite(bad)
-        p = _rescaled(p)  # over/underflow: same rescaling as the reference
-    return out.view(np.bool_)
+            out[idx] = _keep(_theta_deg(cross, dot), t, text)
+            return out
+        _check_finite(p)
+        p = _rescaled(p)  # an overflowing difference: same rescaling as the reference
+    raise AssertionError("unreachable: a rescaled path has finite differences")
+
+
+def _kns_mask_jit(
+    path: Any, threshold_deg: float = DEFAULT_THRESHOLD_DEG, rule: str = "pseudocode"
+) -> np.ndarray:
+    """Compiled implementation of :func:`kns_mask` (same result), loading the kernels if needed.
+
+    Without numba the same loops run as plain Python (slow, still correct).
+    """
+    p = _as_path(path)
+    t = _check_threshold(threshold_deg)
+    text = _check_rule(rule)
+    if p.shape[0] < 3:
+        _check_finite(p)
+        return np.ones(p.shape[0], dtype=bool)
+    _jit.load()
+    return _kns_keep_compiled(p, t, text).view(np.bool_)
 
 
 # --------------------------------------------------------------------------
@@ -528,16 +566,14 @@ def kns_mask(
         ``"pseudocode"`` (Pseudocode 2): keep ``P_i`` iff
         ``theta_i <= threshold``.  ``"text"`` (section 3.1): keep iff
         ``theta_i > threshold``.  ``theta_i`` is :func:`turning_angles` of
-        the *input* path (not of the running output).
+        the *input* path (not of the running output); ``<=`` allows
+        :data:`ANGLE_TOL_DEG` (1e-9 deg), so exact ties follow the rule.
 
     Returns
     -------
     (N,) bool ndarray
         ``True`` for kept waypoints; the first and last are always ``True``;
-        for ``N <= 2`` all are ``True``.  Identical to the numpy/arccos
-        reference, including at angles exactly equal to the threshold
-        (where the reference's rounding decides, e.g. a 45 deg grid turn
-        evaluates to 45.00000000000001 deg).
+        for ``N <= 2`` all are ``True``.
 
     Raises
     ------
@@ -545,10 +581,41 @@ def kns_mask(
         Bad shape/dtype, threshold outside [0, 180] or non-finite, unknown
         rule, or a non-finite coordinate ("path waypoint 17 has a non-finite
         coordinate").
+
+    Examples
+    --------
+    >>> kns_mask([[0, 0], [1, 0], [2, 1]], 45.0).tolist()  # an exact 45 deg corner: kept
+    [True, True, True]
     """
-    if USE_JIT:
-        return _kns_mask_jit(path, threshold_deg, rule)
-    return _kns_mask_numpy(path, threshold_deg, rule)
+    p = _as_path(path)
+    t = _check_threshold(threshold_deg)
+    text = _check_rule(rule)
+    if p.shape[0] < 3:
+        _check_finite(p)
+        return np.ones(p.shape[0], dtype=bool)
+    if _jit.use_compiled(p.shape[0]):
+        return _kns_keep_compiled(p, t, text).view(np.bool_)
+    return _kns_keep_numpy(p, t, text)
+
+
+def kns_rows(
+    path: Any, threshold_deg: float = DEFAULT_THRESHOLD_DEG, rule: str = "pseudocode"
+) -> np.ndarray:
+    """The waypoints :func:`kns_mask` keeps, as a new ``(M, d)`` float64 array.
+
+    Same parameters and errors as :func:`kns_mask`.  The compiled path writes
+    the kept rows straight into the result (no boolean-mask gather).
+    """
+    p = _as_path(path)
+    t = _check_threshold(threshold_deg)
+    text = _check_rule(rule)
+    n, d = p.shape
+    if n < 3:
+        _check_finite(p)
+        return p.copy()
+    if not _jit.use_compiled(n):
+        return p[_kns_keep_numpy(p, t, text)]
+    return _gather(p, _kns_keep_compiled(p, t, text))
 
 
 def kns_indices(

@@ -56,10 +56,19 @@ Degenerate and extreme inputs
 * ``N <= 2``: every waypoint is kept.
 * Non-finite coordinates raise ``ValueError`` naming the first offending
   waypoint index.
-* Paths with max |coordinate| above ``2**500`` are rescaled (together with
-  ``epsilon``) by an exact power of two so that squared lengths cannot
-  overflow; distances below ~1e-154 may underflow (treated as their
-  rounded value, possibly 0).
+* Paths with max |coordinate| above ``2**500`` or below ``2**-256`` are
+  rescaled (together with ``epsilon``) by an exact power of two to max
+  |coordinate| ~ ``2**480``, so squared lengths neither overflow nor
+  underflow and the result is that of the same path at a comfortable scale
+  (subnormal to 1e308 coordinates; an ``epsilon`` that overflows in the
+  rescaling is larger than the whole path and drops every interior point).
+* A chord whose squared length is still below the smallest normal float
+  (a path mixing ~1e-160 steps with much larger coordinates) is measured
+  with its unit vector (``a / |a|``, ``|a|`` computed scaled), so no
+  division by an underflowed length happens; elsewhere the arithmetic is
+  the reference libraries' own. Where the PyPI ``rdp`` package's squared
+  chord length underflows it divides 0 by 0 (NaN distances) and its result
+  is wrong; ours is the one of the rescaled path.
 """
 
 from __future__ import annotations
@@ -69,10 +78,11 @@ from typing import Any
 
 import numpy as np
 
-from ._jit import USE_JIT, jit
-from ._kns_kernel import _as_path, _first_nonfinite_numpy, _raise_nonfinite
+from . import _jit
+from ._jit import kernel
+from ._kns_kernel import _as_path, _check_finite, _gather
 
-__all__ = ["VARIANTS", "rdp_mask", "rdp_indices"]
+__all__ = ["VARIANTS", "rdp_mask", "rdp_rows", "rdp_indices"]
 
 # --------------------------------------------------------------------------
 # Constants
@@ -83,7 +93,11 @@ VARIANTS = ("line", "segment")
 #: epsilon) are rescaled, and the exponent they are rescaled to.  With
 #: |coord| <= 2**480, products of coordinate differences stay < 2**962.
 _RESCALE_ABOVE_EXP = 500
+_RESCALE_BELOW_EXP = -256
 _RESCALE_TO_EXP = 480
+#: Smallest positive normal float64 [length^2]: a chord with a squared length
+#: below it is measured through its unit vector.
+_TINY = float(np.finfo(np.float64).tiny)
 
 
 # --------------------------------------------------------------------------
@@ -110,32 +124,36 @@ def _check_variant(variant: Any) -> bool:
 
 
 def _prepare(path: Any, epsilon: Any, variant: Any):
-    """Validate inputs; return ``(p, eps, segment)`` ready for the kernels.
+    """Validate inputs; return ``(p, scaled, eps, segment)`` ready for the kernels.
 
-    ``p`` is C-contiguous float64 ``(N, d)`` and finite; it is a rescaled
-    private copy (with ``eps`` rescaled alike) if coordinates are huge.
+    ``p`` is the C-contiguous float64 ``(N, d)`` path, finite; ``scaled`` is
+    ``p`` itself or, for huge or tiny coordinates, a copy rescaled by a power
+    of two (with ``eps`` rescaled alike, ``inf`` if that overflows).
     """
     p = _as_path(path)
     eps = _check_epsilon(epsilon)
     segment = _check_variant(variant)
+    scaled = p
     if p.size:
         hi = float(p.max())  # NaN propagates; two passes, no temporaries
         lo = float(p.min())
         if not (math.isfinite(hi) and math.isfinite(lo)):
-            _raise_nonfinite(_first_nonfinite_numpy(p))
+            _check_finite(p)
         m = max(abs(hi), abs(lo))
-        if m > math.ldexp(1.0, _RESCALE_ABOVE_EXP):
-            _, e = math.frexp(m)
-            scale = math.ldexp(1.0, _RESCALE_TO_EXP - e)
-            p = p * scale
-            eps = eps * scale
-    return p, eps, segment
+        if m > math.ldexp(1.0, _RESCALE_ABOVE_EXP) or 0.0 < m < math.ldexp(1.0, _RESCALE_BELOW_EXP):
+            k = _RESCALE_TO_EXP - math.frexp(m)[1]
+            scaled = np.ldexp(p, k)
+            try:
+                eps = math.ldexp(eps, k)
+            except OverflowError:
+                eps = math.inf
+    return p, scaled, eps, segment
 
 
 # --------------------------------------------------------------------------
 # Compiled explicit-stack loop
 # --------------------------------------------------------------------------
-@jit
+@kernel
 def _far_line_2d(x, s, e):  # pragma: no cover - jitted
     """(index, distance) of the first farthest interior point, 'line', d=2."""
     sx = x[2 * s]
@@ -144,6 +162,12 @@ def _far_line_2d(x, s, e):  # pragma: no cover - jitted
     ay = x[2 * e + 1] - sy
     same = (ax == 0.0) and (ay == 0.0)
     na = math.sqrt(ax * ax + ay * ay)
+    tiny = (not same) and ax * ax + ay * ay < _TINY
+    if tiny:  # measure with the unit vector: |a_hat x b|
+        na = _norm_2d(ax, ay)
+        ax = ax / na
+        ay = ay / na
+        na = 1.0
     d_max = 0.0
     k_max = s
     for k in range(s + 1, e):
@@ -163,7 +187,7 @@ def _far_line_2d(x, s, e):  # pragma: no cover - jitted
     return k_max, d_max
 
 
-@jit
+@kernel
 def _far_segment_2d(x, s, e):  # pragma: no cover - jitted
     """(index, distance) of the first farthest interior point, 'segment', d=2.
 
@@ -178,6 +202,14 @@ def _far_segment_2d(x, s, e):  # pragma: no cover - jitted
     same = (sx == ex) and (sy == ey)
     len2 = ax * ax + ay * ay
     ln = math.sqrt(len2)
+    r_den = len2
+    c_den = len2
+    if (not same) and len2 < _TINY:  # unit vector: r = (w . a_hat) / |a|, distance |a_hat x b|
+        r_den = _norm_2d(ax, ay)
+        ax = ax / r_den
+        ay = ay / r_den
+        c_den = 1.0
+        ln = 1.0
     d_max = -1.0
     k_max = s
     for k in range(s + 1, e):
@@ -186,7 +218,7 @@ def _far_segment_2d(x, s, e):  # pragma: no cover - jitted
         if same:
             r = 0.0
         else:
-            r = ((px - sx) * ax + (py - sy) * ay) / len2
+            r = ((px - sx) * ax + (py - sy) * ay) / r_den
         if r <= 0.0:
             dx = px - sx
             dy = py - sy
@@ -196,7 +228,7 @@ def _far_segment_2d(x, s, e):  # pragma: no cover - jitted
             dy = py - ey
             dist = math.sqrt(dx * dx + dy * dy)
         else:
-            sc = ((sy - py) * ax - (sx - px) * ay) / len2
+            sc = ((sy - py) * ax - (sx - px) * ay) / c_den
             dist = abs(sc) * ln
         if dist > d_max:
             d_max = dist
@@ -204,7 +236,29 @@ def _far_segment_2d(x, s, e):  # pragma: no cover - jitted
     return k_max, d_max
 
 
-@jit
+@kernel
+def _norm_2d(a0, a1):  # pragma: no cover - jitted
+    """|(a0, a1)| without underflow: scaled by the larger component (mirrors ``_norms_numpy``)."""
+    m = max(abs(a0), abs(a1))
+    t0 = a0 / m
+    t1 = a1 / m
+    return m * math.sqrt(t0 * t0 + t1 * t1)
+
+
+@kernel
+def _norm_nd(a, d):  # pragma: no cover - jitted
+    """|a| of a (d,) vector without underflow (mirrors ``_norms_numpy``)."""
+    m = 0.0
+    for i in range(d):
+        m = max(m, abs(a[i]))
+    acc = 0.0
+    for i in range(d):
+        t = a[i] / m
+        acc += t * t
+    return m * math.sqrt(acc)
+
+
+@kernel
 def _perp_nd(x, d, s, k, a, na):  # pragma: no cover - jitted
     """|a x b| / na with b = P_s - P_k, for d >= 3 (cross product for d = 3)."""
     js = d * s
@@ -228,7 +282,7 @@ def _perp_nd(x, d, s, k, a, na):  # pragma: no cover - jitted
     return math.sqrt(w2) / na
 
 
-@jit
+@kernel
 def _dist_pt_nd(x, d, k, q):  # pragma: no cover - jitted
     """|P_k - P_q| (sum of squares in coordinate order)."""
     acc = 0.0
@@ -238,7 +292,7 @@ def _dist_pt_nd(x, d, k, q):  # pragma: no cover - jitted
     return math.sqrt(acc)
 
 
-@jit
+@kernel
 def _far_nd(x, d, s, e, segment, a):  # pragma: no cover - jitted
     """(index, distance) of the first farthest interior point, any d >= 3.
 
@@ -252,6 +306,12 @@ def _far_nd(x, d, s, e, segment, a):  # pragma: no cover - jitted
         if a[i] != 0.0:
             same = False
     na = math.sqrt(len2)
+    r_den = len2
+    if (not same) and len2 < _TINY:  # unit vector, as in _far_segment_2d
+        r_den = _norm_nd(a, d)
+        for i in range(d):
+            a[i] = a[i] / r_den
+        na = 1.0
     d_max = -1.0
     k_max = s
     for k in range(s + 1, e):
@@ -261,7 +321,7 @@ def _far_nd(x, d, s, e, segment, a):  # pragma: no cover - jitted
             w = 0.0
             for i in range(d):
                 w += (x[d * k + i] - x[d * s + i]) * a[i]
-            r = w / len2
+            r = w / r_den
             if r <= 0.0:
                 dist = _dist_pt_nd(x, d, k, s)
             elif r >= 1.0:
@@ -276,7 +336,7 @@ def _far_nd(x, d, s, e, segment, a):  # pragma: no cover - jitted
     return k_max, d_max
 
 
-@jit
+@kernel
 def _rdp_loop(x, d, eps, segment, keep, stack):  # pragma: no cover - jitted
     """Explicit-stack RDP over a flattened (N, d) path, N >= 3.
 
@@ -315,15 +375,21 @@ def _rdp_loop(x, d, eps, segment, keep, stack):  # pragma: no cover - jitted
                 keep[k] = 0
 
 
-def _rdp_mask_jit(path: Any, epsilon: float, variant: str = "line") -> np.ndarray:
-    """Compiled implementation of :func:`rdp_mask` (same result, faster)."""
-    p, eps, segment = _prepare(path, epsilon, variant)
+def _rdp_keep_compiled(p: np.ndarray, eps: float, segment: bool) -> np.ndarray:
+    """(N,) uint8 keep-mask of a prepared (N >= 3, d) path: the compiled loop."""
     n, d = p.shape
     keep = np.ones(n, dtype=np.uint8)
-    if n >= 3:
-        stack = np.empty(2 * n, dtype=np.int64)
-        _rdp_loop(p.reshape(-1), d, eps, segment, keep, stack)
-    return keep.view(np.bool_)
+    _rdp_loop(p.reshape(-1), d, eps, segment, keep, np.empty(2 * n, dtype=np.int64))
+    return keep
+
+
+def _rdp_mask_jit(path: Any, epsilon: float, variant: str = "line") -> np.ndarray:
+    """Compiled implementation of :func:`rdp_mask` (same result), loading the kernels if needed."""
+    p, scaled, eps, segment = _prepare(path, epsilon, variant)
+    if p.shape[0] < 3:
+        return np.ones(p.shape[0], dtype=bool)
+    _jit.load()
+    return _rdp_keep_compiled(scaled, eps, segment).view(np.bool_)
 
 
 # --------------------------------------------------------------------------
@@ -359,6 +425,17 @@ def _perp_numpy(P, S, A, na):
     return np.sqrt(w2) / na
 
 
+def _norms_numpy(A: np.ndarray) -> np.ndarray:
+    """Row-wise |a| without underflow: scaled by the largest |component| (mirrors ``_norm_2d`` / ``_norm_nd``)."""
+    m = np.abs(A).max(axis=1)
+    t = A[:, 0] / m
+    acc = t * t
+    for i in range(1, A.shape[1]):
+        t = A[:, i] / m
+        acc += t * t
+    return m * np.sqrt(acc)
+
+
 def _distances_numpy(P, S, E, segment):
     """Distances of rows of P to the chords (S, E), per the chosen variant."""
     d = P.shape[1]
@@ -367,21 +444,30 @@ def _distances_numpy(P, S, E, segment):
     for i in range(1, d):
         len2 += A[:, i] * A[:, i]
     same = np.all(A == 0.0, axis=1)
+    tiny = (len2 < _TINY) & ~same
     with np.errstate(divide="ignore", invalid="ignore"):
         na = np.sqrt(len2)
+        r_den, c_den = len2, len2
+        if tiny.any():  # unit vectors, as in the compiled loops
+            norms = _norms_numpy(A[tiny])
+            A[tiny] /= norms[:, None]
+            na[tiny] = 1.0
+            r_den = len2.copy()
+            r_den[tiny] = norms
+            c_den = np.where(tiny, 1.0, len2)
         if not segment:
             dist = _perp_numpy(P, S, A, na)
             dist[same] = _dist_pts_numpy(P[same], S[same])
             return dist
         if d == 2:
-            r = ((P[:, 0] - S[:, 0]) * A[:, 0] + (P[:, 1] - S[:, 1]) * A[:, 1]) / len2
-            sc = ((S[:, 1] - P[:, 1]) * A[:, 0] - (S[:, 0] - P[:, 0]) * A[:, 1]) / len2
+            r = ((P[:, 0] - S[:, 0]) * A[:, 0] + (P[:, 1] - S[:, 1]) * A[:, 1]) / r_den
+            sc = ((S[:, 1] - P[:, 1]) * A[:, 0] - (S[:, 0] - P[:, 0]) * A[:, 1]) / c_den
             dist = np.abs(sc) * na
         else:
             w = (P[:, 0] - S[:, 0]) * A[:, 0]
             for i in range(1, d):
                 w += (P[:, i] - S[:, i]) * A[:, i]
-            r = w / len2
+            r = w / r_den
             dist = _perp_numpy(P, S, A, na)
     r[same] = 0.0
     lo = r <= 0.0
@@ -391,13 +477,10 @@ def _distances_numpy(P, S, E, segment):
     return dist
 
 
-def _rdp_mask_numpy(path: Any, epsilon: float, variant: str = "line") -> np.ndarray:
-    """Pure-numpy implementation of :func:`rdp_mask` (no numba needed)."""
-    p, eps, segment = _prepare(path, epsilon, variant)
+def _rdp_keep_numpy(p: np.ndarray, eps: float, segment: bool) -> np.ndarray:
+    """(N,) bool keep-mask of a prepared (N >= 3, d) path, one recursion depth per iteration."""
     n = p.shape[0]
     keep = np.ones(n, dtype=bool)
-    if n < 3:
-        return keep
     s = np.array([0], dtype=np.intp)
     e = np.array([n - 1], dtype=np.intp)
     while s.size:
@@ -417,6 +500,14 @@ def _rdp_mask_numpy(path: Any, epsilon: float, variant: str = "line") -> np.ndar
         ok = ne - ns >= 2
         s, e = ns[ok], ne[ok]
     return keep
+
+
+def _rdp_mask_numpy(path: Any, epsilon: float, variant: str = "line") -> np.ndarray:
+    """Pure-numpy implementation of :func:`rdp_mask` (no numba needed)."""
+    p, scaled, eps, segment = _prepare(path, epsilon, variant)
+    if p.shape[0] < 3:
+        return np.ones(p.shape[0], dtype=bool)
+    return _rdp_keep_numpy(scaled, eps, segment)
 
 
 # --------------------------------------------------------------------------
@@ -452,9 +543,26 @@ def rdp_mask(path: Any, epsilon: float, variant: str = "line") -> np.ndarray:
         or a non-finite coordinate ("path waypoint 17 has a non-finite
         coordinate").
     """
-    if USE_JIT:
-        return _rdp_mask_jit(path, epsilon, variant)
-    return _rdp_mask_numpy(path, epsilon, variant)
+    p, scaled, eps, segment = _prepare(path, epsilon, variant)
+    if p.shape[0] < 3:
+        return np.ones(p.shape[0], dtype=bool)
+    if _jit.use_compiled(p.shape[0]):
+        return _rdp_keep_compiled(scaled, eps, segment).view(np.bool_)
+    return _rdp_keep_numpy(scaled, eps, segment)
+
+
+def rdp_rows(path: Any, epsilon: float, variant: str = "line") -> np.ndarray:
+    """The waypoints :func:`rdp_mask` keeps, as a new ``(M, d)`` float64 array (rows of the input, unscaled).
+
+    Same parameters and errors as :func:`rdp_mask`.  The compiled path writes
+    the kept rows straight into the result (no boolean-mask gather).
+    """
+    p, scaled, eps, segment = _prepare(path, epsilon, variant)
+    if p.shape[0] < 3:
+        return p.copy()
+    if _jit.use_compiled(p.shape[0]):
+        return _gather(p, _rdp_keep_compiled(scaled, eps, segment))
+    return p[_rdp_keep_numpy(scaled, eps, segment)]
 
 
 def rdp_indices(path: Any, epsilon: float, variant: str = "line") -> np.ndarray:

@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._checker import PathChecker
-from ._kns_kernel import DEFAULT_THRESHOLD_DEG, RULES, THRESHOLD_RANGE_DEG, kns_mask
+from ._kns_kernel import DEFAULT_THRESHOLD_DEG, RULES, THRESHOLD_RANGE_DEG, kns_mask, kns_rows
 from ._registry import Param, register
 
 __all__ = ["kns", "kns_safe", "DEFAULT_THRESHOLD_DEG", "RULES"]
@@ -39,7 +39,8 @@ def kns(path, checker: PathChecker | None = None, threshold: float = DEFAULT_THR
     Parameters
     ----------
     path : (N, d) ndarray [m]
-        Finite waypoints, d >= 2; not modified.
+        Finite waypoints, d >= 2; not modified (ValueError naming the first
+        non-finite waypoint otherwise).
     checker : PathChecker, optional
         Unused (plain KNS ignores obstacles).
     threshold : float [deg], in [0, 180]
@@ -51,10 +52,7 @@ def kns(path, checker: PathChecker | None = None, threshold: float = DEFAULT_THR
         A new array: the kept rows of ``path``, in order, first and last
         included; paths of 0, 1 or 2 waypoints come back unchanged (copied).
     """
-    p = np.asarray(path, dtype=float)
-    if len(p) <= 2:
-        return p.copy()
-    return p[kns_mask(p, threshold, rule)]
+    return kns_rows(path, threshold, rule)
 
 
 @register("kns-safe", needs_checker=True,

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._checker import PathChecker
-from ._rdp_kernel import VARIANTS, rdp_mask
+from ._rdp_kernel import VARIANTS, rdp_rows
 from ._registry import Param, register
 
 __all__ = ["rdp", "DEFAULT_EPSILON"]
@@ -46,7 +46,4 @@ def rdp(path, checker: PathChecker | None = None, epsilon: float = DEFAULT_EPSIL
         A new array: the kept rows, first and last included; paths of 0, 1
         or 2 waypoints come back unchanged (copied).
     """
-    p = np.asarray(path, dtype=float)
-    if len(p) <= 2:
-        return p.copy()
-    return p[rdp_mask(p, epsilon, variant)]
+    return rdp_rows(path, epsilon, variant)

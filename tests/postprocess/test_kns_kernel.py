@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 
 from kns_ompl.postprocess import _jit
 from kns_ompl.postprocess._kns_kernel import (
+    ANGLE_TOL_DEG,
     DEFAULT_THRESHOLD_DEG,
     RULES,
     _kns_mask_jit,
@@ -58,16 +59,15 @@ def _assert_same_all(path, thresholds=EXACT_THRESHOLDS):
 def test_turning_angles_basic():
     p = np.array([[0, 0], [1, 0], [2, 0], [2, 1], [1, 1], [2, 1], [3, 2]], float)
     np.testing.assert_array_equal(
-        turning_angles(p), [0.0, 90.0, 90.0, 180.0, 45.00000000000001]
+        turning_angles(p), [0.0, 90.0, 90.0, 180.0, 45.0]
     )
 
 
 def test_turning_angles_grid_exact_values():
     rng = np.random.default_rng(0)
     vals = np.unique(turning_angles(_grid_walk(rng, 2000)))
-    # straight diagonal steps give exactly 0 and reversed ones exactly 180;
-    # 45 deg is 1 ulp above 45 (arccos of the rounded 1/sqrt(2)).
-    np.testing.assert_array_equal(vals, [0.0, 45.00000000000001, 90.0, 135.0, 180.0])
+    # atan2 of the cross and dot products: every grid turn is exact
+    np.testing.assert_array_equal(vals, [0.0, 45.0, 90.0, 135.0, 180.0])
 
 
 def test_turning_angles_repeats_use_nearest_distinct_neighbours():
@@ -126,7 +126,8 @@ CASES = [
     (ELL, 30.0, "text", [0, 2, 4]),
     (ZIGZAG, 44.0, "pseudocode", [0, 5]),
     (ZIGZAG, 46.0, "pseudocode", [0, 1, 2, 3, 4, 5]),
-    (ZIGZAG, 45.0, "pseudocode", [0, 5]),  # 45.00000000000001 > 45
+    (ZIGZAG, 45.0, "pseudocode", [0, 1, 2, 3, 4, 5]),  # an exact tie: 45 <= 45 keeps
+    (ZIGZAG, 45.0, "text", [0, 5]),  # and drops under the text rule
     (ZIGZAG, 44.0, "text", [0, 1, 2, 3, 4, 5]),
     (COLLINEAR, 0.0, "pseudocode", [0, 1, 2, 3]),
     (COLLINEAR, 0.0, "text", [0, 3]),
@@ -355,7 +356,7 @@ def test_property_angles_in_range(p, t):
     a = turning_angles(p)
     assert a.shape == (max(len(p) - 2, 0),)
     assert np.all((a >= 0.0) & (a <= 180.0))
-    np.testing.assert_array_equal(kns_mask(p, t)[1:-1] if len(p) > 2 else [], a <= t)
+    np.testing.assert_array_equal(kns_mask(p, t)[1:-1] if len(p) > 2 else [], a <= t + ANGLE_TOL_DEG)
 
 
 # --------------------------------------------------------------------------
