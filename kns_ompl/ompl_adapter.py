@@ -179,13 +179,14 @@ def array_to_path(si: ob.SpaceInformation, waypoints) -> og.PathGeometric:
     return path
 
 
-def as_waypoints(waypoints, dim: int | None = None) -> np.ndarray:
+def as_waypoints(waypoints, dim: int | None = None, finite: bool = True) -> np.ndarray:
     """Validate an (N, d) waypoint array: real numbers, 2-D, finite; returns it as float (no copy if possible).
 
     One pass over the data when it is valid; the first bad waypoint is looked
     for only on failure. :class:`PathError` for a ragged sequence, strings or
-    other non-numbers, complex values, a wrong shape or a NaN/infinite
-    coordinate (naming the first such waypoint).
+    other non-numbers, complex values, a wrong shape or (unless ``finite`` is
+    False, for a caller whose own pass over the data checks it) a NaN/infinite
+    coordinate, naming the first such waypoint.
     """
     try:
         arr = np.asarray(waypoints)
@@ -198,7 +199,7 @@ def as_waypoints(waypoints, dim: int | None = None) -> np.ndarray:
         want = f"(N, {dim})" if dim else "(N, d) with d >= 2"
         raise PathError(f"waypoints must be an array of shape {want}, got shape {arr.shape}")
     arr = arr.astype(float, copy=False)
-    if not np.isfinite(arr).all():
+    if finite and not np.isfinite(arr).all():
         raise PathError(f"waypoint {int(np.argmin(np.isfinite(arr).all(axis=1)))} has a non-finite coordinate")
     return arr
 

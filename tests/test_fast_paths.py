@@ -28,7 +28,7 @@ import pytest
 
 from kns_ompl.collision import World
 from kns_ompl.geometry import signed_distance_to_obstacles
-from kns_ompl.postprocess._kns_kernel import RULES, _kns_mask_jit, _kns_mask_numpy, kns_mask
+from kns_ompl.postprocess._kns_kernel import ANGLE_TOL_DEG, RULES, _kns_mask_jit, _kns_mask_numpy, kns_mask
 from kns_ompl.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -54,14 +54,10 @@ def kns_loop(path, threshold_deg: float, rule: str) -> list[int]:
             if a >= 0 and b < n:
                 u = [pa - pi for pa, pi in zip(pts[a], pts[i])]
                 v = [pi - pb for pi, pb in zip(pts[i], pts[b])]
-                dot, nu2, nv2 = u[0] * v[0], u[0] * u[0], v[0] * v[0]
-                for uk, vk in zip(u[1:], v[1:]):
-                    dot += uk * vk
-                    nu2 += uk * uk
-                    nv2 += vk * vk
-                c = dot / math.sqrt(nu2 * nv2)
-                theta = float(np.degrees(np.arccos(min(1.0, max(-1.0, c)))))
-            keep = theta <= threshold_deg
+                dot = sum(uk * vk for uk, vk in zip(u, v))
+                cross2 = sum((u[j] * v[k] - u[k] * v[j]) ** 2 for j in range(len(u)) for k in range(j + 1, len(u)))
+                theta = math.degrees(math.atan2(math.sqrt(cross2), dot))
+            keep = theta <= threshold_deg + ANGLE_TOL_DEG
             if rule == "text":
                 keep = not keep
             if not keep:

@@ -138,7 +138,7 @@ def apply(name: str, path, checker: PathChecker | None = None, **params) -> np.n
         params = {**spec_params, **params}
     pp = get(name)
     values = pp.resolve(params)
-    arr = as_waypoints(path)
+    arr = as_waypoints(path, finite=not getattr(pp.fn, "checks_finite", False))
     if pp.needs_checker and checker is None:
         raise ConfigError(f"post-processor {pp.name} needs a PathChecker (collision world / OMPL problem)")
     if pp.fn.__module__.startswith(__name__ + "."):  # built-ins: never modify, return new valid arrays

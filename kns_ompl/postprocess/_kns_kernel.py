@@ -60,8 +60,10 @@ Degenerate and extreme inputs
 * Steps so long that a coordinate difference overflows (coordinates of
   opposite sign near 1e308) are handled by rescaling a private copy of the
   whole path by an exact power of two and recomputing.
-* Non-finite coordinates raise ``ValueError`` naming the first offending
-  waypoint index.
+* Non-finite coordinates raise :class:`~kns_ompl.errors.PathError` (a
+  ``ValueError``) naming the first offending waypoint index; the check costs
+  no pass of its own (a NaN or infinity always reaches the steps the kernel
+  computes anyway).
 """
 
 from __future__ import annotations
@@ -72,6 +74,7 @@ from typing import Any
 
 import numpy as np
 
+from ..errors import PathError
 from . import _jit
 from ._jit import kernel
 
@@ -151,7 +154,7 @@ def _first_nonfinite_numpy(p: np.ndarray) -> int:
 
 
 def _raise_nonfinite(index: int) -> None:
-    raise ValueError(f"path waypoint {index} has a non-finite coordinate")
+    raise PathError(f"path waypoint {index} has a non-finite coordinate")
 
 
 def _check_finite(p: np.ndarray) -> None:
@@ -196,17 +199,21 @@ def _rescaled(p: np.ndarray) -> np.ndarray:
 def _normalised_steps(p: np.ndarray):
     """Steps ``D_j = P_{j+1} - P_j``, each scaled by ``2**-e_j`` so its largest |component| is in [0.5, 1).
 
-    Returns ``(D, nonzero)`` ((N-1, d) and (N-1,) bool), or ``None`` when a
-    difference is not finite (a non-finite coordinate, or an overflow).  The
-    scaling is exact, so angles between the scaled steps are the angles
+    Returns ``(columns, nonzero)``: the d scaled step columns ((N-1,) each,
+    contiguous) and the (N-1,) bool mask of non-zero steps; or ``None`` when
+    a difference is not finite (a non-finite coordinate, or an overflow).
+    The scaling is exact, so angles between scaled steps are the angles
     between the steps, with no overflow or underflow in their products.
     """
     with np.errstate(over="ignore", invalid="ignore"):
-        D = np.diff(p, axis=0)
-        m = np.abs(D).max(axis=1)
+        cols = [np.diff(p[:, k]) for k in range(p.shape[1])]
+        m = np.abs(cols[0])
+        for c in cols[1:]:
+            np.maximum(m, np.abs(c), out=m)
     if not math.isfinite(m.max()):
         return None
-    return np.ldexp(D, -np.frexp(m)[1][:, None]), m != 0.0
+    e = -np.frexp(m)[1]
+    return [np.ldexp(c, e) for c in cols], m != 0.0
 
 
 def _angle_parts_numpy(p: np.ndarray):
@@ -220,27 +227,28 @@ def _angle_parts_numpy(p: np.ndarray):
     steps = _normalised_steps(p)
     if steps is None:
         return None
-    D, nonzero = steps
+    cols, nonzero = steps
     if nonzero.all():  # no repeated waypoint: a = i-1, b = i
-        A, B, both = D[:-1], D[1:], None
+        A, B, both = [c[:-1] for c in cols], [c[1:] for c in cols], None
     else:  # forward / backward fill of the last / next non-zero step
         m = nonzero.shape[0]
         idx = np.arange(m)
         last = np.maximum.accumulate(np.where(nonzero, idx, -1))[:-1]
         first = np.minimum.accumulate(np.where(nonzero, idx, m)[::-1])[::-1][1:]
         both = (last >= 0) & (first < m)
-        A, B = D[np.where(both, last, 0)], D[np.where(both, first, 0)]
+        a, b = np.where(both, last, 0), np.where(both, first, 0)
+        A, B = [c[a] for c in cols], [c[b] for c in cols]
     d = p.shape[1]
-    dot = A[:, 0] * B[:, 0]
+    dot = A[0] * B[0]
     for k in range(1, d):
-        dot += A[:, k] * B[:, k]
+        dot += A[k] * B[k]
     if d == 2:
-        cross = np.abs(A[:, 0] * B[:, 1] - A[:, 1] * B[:, 0])
+        cross = np.abs(A[0] * B[1] - A[1] * B[0])
     else:
-        w2 = np.zeros(len(A))
+        w2 = np.zeros(len(dot))
         for i in range(d):
             for j in range(i + 1, d):
-                c = A[:, i] * B[:, j] - A[:, j] * B[:, i]
+                c = A[i] * B[j] - A[j] * B[i]
                 w2 += c * c
         cross = np.sqrt(w2)
     if both is not None:
@@ -483,22 +491,33 @@ def _kns_exact_parts(x, d, idx, cross_out, dot_out, a, b):  # pragma: no cover -
 
 
 @kernel
-def _gather_rows(x, d, keep, out):  # pragma: no cover - jitted
-    """Copy the rows ``i`` with ``keep[i]`` of a flattened (N, d) path into flat ``out``, in order."""
+def _gather_rows(x, keep, out):  # pragma: no cover - jitted
+    """Copy the rows ``i`` with ``keep[i]`` of the (N, d) ``x`` into ``out``, in order.
+
+    Branch-free: every row is written at the next free slot, which advances
+    only for kept rows, so ``out`` needs room for one row more than are kept.
+    """
     m = 0
+    d = x.shape[1]
+    if d == 2:  # the common case, unrolled
+        for i in range(keep.shape[0]):
+            out[m, 0] = x[i, 0]
+            out[m, 1] = x[i, 1]
+            m += keep[i]
+        return m
     for i in range(keep.shape[0]):
-        if keep[i]:
-            for k in range(d):
-                out[m + k] = x[d * i + k]
-            m += d
-    return m // d
+        for k in range(d):
+            out[m, k] = x[i, k]
+        m += keep[i]
+    return m
 
 
 def _gather(p: np.ndarray, keep: np.ndarray) -> np.ndarray:
     """Rows of the C-contiguous (N, d) ``p`` where the (N,) uint8 ``keep`` is 1, by the compiled copy loop."""
-    out = np.empty((int(np.count_nonzero(keep)), p.shape[1]))
-    _gather_rows(p.reshape(-1), p.shape[1], keep, out.reshape(-1))
-    return out
+    m = int(np.count_nonzero(keep))
+    out = np.empty((m + 1, p.shape[1]))
+    _gather_rows(p, keep, out)
+    return out[:m]
 
 
 def _kns_keep_compiled(p: np.ndarray, t: float, text: bool) -> np.ndarray:

@@ -54,8 +54,9 @@ when numba is available and ``KNS_OMPL_DISABLE_JIT`` is not set.
 Degenerate and extreme inputs
 -----------------------------
 * ``N <= 2``: every waypoint is kept.
-* Non-finite coordinates raise ``ValueError`` naming the first offending
-  waypoint index.
+* Non-finite coordinates raise :class:`~kns_ompl.errors.PathError` (a
+  ``ValueError``) naming the first offending waypoint index, found by the
+  min/max pass that also decides the rescaling.
 * Paths with max |coordinate| above ``2**500`` or below ``2**-256`` are
   rescaled (together with ``epsilon``) by an exact power of two to max
   |coordinate| ~ ``2**480``, so squared lengths neither overflow nor

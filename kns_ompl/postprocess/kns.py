@@ -55,6 +55,8 @@ def kns(path, checker: PathChecker | None = None, threshold: float = DEFAULT_THR
     return kns_rows(path, threshold, rule)
 
 
+kns.checks_finite = True  # its one pass over the path raises PathError on NaN/inf
+
 @register("kns-safe", needs_checker=True,
           description="KNS that drops a waypoint only where the shortcut is a valid motion (valid in, valid out)",
           threshold=_THRESHOLD, rule=_RULE,

@@ -47,3 +47,6 @@ def rdp(path, checker: PathChecker | None = None, epsilon: float = DEFAULT_EPSIL
         or 2 waypoints come back unchanged (copied).
     """
     return rdp_rows(path, epsilon, variant)
+
+
+rdp.checks_finite = True  # its min/max pass raises PathError on NaN/inf
