@@ -1,12 +1,25 @@
-"""kns-ompl: KNS path shortening, APF planners, FCL collision checking and benchmarks for OMPL 2.x."""
+"""kns-ompl: KNS path shortening, APF planners, FCL collision checking and benchmarks for OMPL 2.x.
 
-from .collision import World
+The names below load on first use (PEP 562), so ``import kns_ompl`` costs
+no OMPL, FCL or numba import until a name that needs it is used.
+"""
+
+from __future__ import annotations
+
+import importlib
+
 from .errors import ConfigError, KnsError, PathError, PlanningError, ScenarioError
-from .ompl_adapter import (FclStateValidityChecker, OmplProblem, array_to_path, make_problem, path_to_array,
-                           seed_ompl)
-from .planners import ContinuousAPF, GridAPF, allocator, make_planner, planner_names
-from .planning import PlanResult, plan, solve
-from .scenario import Scenario, builtin_scenarios, load_scenario
+
+#: Public name -> submodule defining it.
+_LAZY = {
+    "Scenario": ".scenario", "load_scenario": ".scenario", "builtin_scenarios": ".scenario",
+    "World": ".collision",
+    "FclStateValidityChecker": ".ompl_adapter", "OmplProblem": ".ompl_adapter", "make_problem": ".ompl_adapter",
+    "path_to_array": ".ompl_adapter", "array_to_path": ".ompl_adapter", "seed_ompl": ".ompl_adapter",
+    "GridAPF": ".planners", "ContinuousAPF": ".planners", "make_planner": ".planners", "allocator": ".planners",
+    "planner_names": ".planners",
+    "PlanResult": ".planning", "plan": ".planning", "solve": ".planning",
+}
 
 __all__ = [
     "Scenario", "load_scenario", "builtin_scenarios",
@@ -16,3 +29,16 @@ __all__ = [
     "PlanResult", "plan", "solve",
     "KnsError", "ScenarioError", "ConfigError", "PathError", "PlanningError",
 ]
+
+
+def __getattr__(name: str):
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(module, __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

@@ -29,9 +29,18 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
+class _Version(argparse.Action):
+    """``--version``, with the version looked up only when asked (importlib.metadata costs start-up time)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(f"{parser.prog} {_version()}")
+        parser.exit()
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="kns-ompl", description="KNS path shortening, APF planners and OMPL benchmarks.")
-    parser.add_argument("--version", action="version", version=f"%(prog)s {_version()}")
+    parser.add_argument("--version", action=_Version, nargs=0, default=argparse.SUPPRESS,
+                        help="show program's version number and exit")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     for name in COMMANDS:
@@ -47,9 +56,10 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as exc:  # --help, --version, or a usage error already printed
         return int(exc.code or 0) if not isinstance(exc.code, str) else EXIT_USAGE
     try:
-        from ..ompl_adapter import quiet_ompl
+        if getattr(sys.modules[args.func.__module__], "USES_OMPL", True):
+            from ..ompl_adapter import quiet_ompl
 
-        quiet_ompl()
+            quiet_ompl()
         return int(args.func(args) or 0)
     except KnsError as exc:
         print(f"kns-ompl {args.command}: error: {exc}", file=sys.stderr)

@@ -63,13 +63,26 @@ def check_output_file(path: str | None, suffixes=(".png", ".svg", ".pdf")) -> Pa
     return p
 
 
+class _PlannerNames:
+    """The planner names as argparse ``choices``, looked up (importing OMPL) only when an argument is checked."""
+
+    def _names(self) -> list[str]:
+        from ..planners import planner_names
+
+        return planner_names()
+
+    def __contains__(self, name) -> bool:
+        return name in self._names()
+
+    def __iter__(self):
+        return iter(self._names())
+
+
 def add_planning_arguments(p, plot_help: str = "draw obstacles, start, goal and the path") -> None:
     """The options shared by commands that plan once: scenario, planner, params, time, seed, plot."""
-    from ..planners import planner_names
-
     p.add_argument("scenario", help="built-in scenario name or path to a .toml file")
-    p.add_argument("--planner", default="grid-apf", type=str.lower, choices=planner_names(), metavar="NAME",
-                   help=f"planner (default grid-apf): {', '.join(planner_names())}")
+    p.add_argument("--planner", default="grid-apf", type=str.lower, choices=_PlannerNames(), metavar="NAME",
+                   help="planner (default grid-apf): %(choices)s")
     p.add_argument("--param", action="append", metavar="NAME=VALUE",
                    help="planner parameter, repeatable (e.g. --param range=2.0)")
     p.add_argument("--time", type=float, default=5.0, metavar="SECONDS", help="planning time limit (default 5)")

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import sys
 
-from ..metrics import min_clearance
-from ..planning import plan
 from ._common import (add_planning_arguments, check_output_file, check_time_limit, no_exact_solution_message,
                       parse_assignments, print_json)
 
@@ -19,6 +17,9 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
+    from ..metrics import min_clearance
+    from ..planning import plan
+
     check_time_limit(args.time)
     plot_file = check_output_file(args.plot)
     params = parse_assignments(args.param)

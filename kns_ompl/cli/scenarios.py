@@ -5,6 +5,8 @@ from __future__ import annotations
 from ..scenario import builtin_dir, builtin_scenarios, load_scenario
 from ._common import print_json
 
+USES_OMPL = False  # the CLI then skips importing OMPL (start-up time)
+
 
 def register(sub) -> None:
     p = sub.add_parser("scenarios", help="list the built-in scenarios")
