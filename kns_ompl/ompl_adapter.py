@@ -38,6 +38,7 @@ __all__ = [
     "quiet_ompl",
     "seed_ompl",
     "as_waypoints",
+    "motions_valid",
     "ompl_version",
 ]
 
@@ -219,6 +220,16 @@ def motion_check_states(space: ob.StateSpace, waypoints, count_factor: int | Non
     p = np.asarray(waypoints, dtype=float)
     if len(p) < 2:
         return p.copy()
+    interior, _ = _motion_interior_states(space, p, count_factor)
+    return np.vstack([p[:1], p[1:], interior])
+
+
+def _motion_interior_states(space: ob.StateSpace, p: np.ndarray, count_factor: int | None = None):
+    """The interior states the ``DiscreteMotionValidator`` checks on each motion of ``p`` (N >= 2, d).
+
+    Returns ``(states (M, d), motion (M,) int)``: each state with the index
+    of the motion ``p[i] -> p[i + 1]`` it lies on.
+    """
     factor = space.getValidSegmentCountFactor() if count_factor is None else int(count_factor)
     q0, q1 = p[:-1], p[1:]
     diff = q0 - q1
@@ -231,8 +242,41 @@ def motion_check_states(space: ob.StateSpace, waypoints, count_factor: int | Non
     seg = np.repeat(np.arange(len(nd)), counts)
     j = np.arange(len(seg)) - np.repeat(np.cumsum(counts) - counts, counts) + 1
     t = j / nd[seg]
-    interior = q0[seg] + (q1[seg] - q0[seg]) * t[:, None]
-    return np.vstack([p[:1], q1, interior])
+    return q0[seg] + (q1[seg] - q0[seg]) * t[:, None], seg
+
+
+def motions_valid(si: ob.SpaceInformation, waypoints) -> np.ndarray:
+    """``si.checkMotion(w[i], w[i + 1])`` for every motion of ``waypoints`` (N, d), in one call; (N - 1,) bool.
+
+    Vectorised when the answer is known without OMPL: a motion validator
+    offering ``motions_valid(waypoints)`` answers itself; OMPL's default
+    ``DiscreteMotionValidator`` over an :class:`FclStateValidityChecker`
+    tests the states it would test (the end state and the interior states of
+    :func:`motion_check_states`, bit for bit) with one
+    :meth:`World.states_valid`. Any other combination: one ``checkMotion``
+    per motion.
+    """
+    p = np.asarray(waypoints, dtype=float)
+    if len(p) < 2:
+        return np.ones(0, dtype=bool)
+    validator = si.getMotionValidator()
+    batch = getattr(validator, "motions_valid", None)
+    if batch is not None:
+        return np.asarray(batch(p), dtype=bool)
+    checker = si.getStateValidityChecker()
+    space = si.getStateSpace()
+    # OMPL's DiscreteMotionValidator is not bound: it comes back as the base class
+    default = type(validator) is ob.MotionValidator and isinstance(space, ob.RealVectorStateSpace)
+    if not (default and isinstance(checker, FclStateValidityChecker)
+            and type(checker).isValid is FclStateValidityChecker.isValid):
+        return np.array([bool(si.checkMotion(array_to_state(space, a), array_to_state(space, b)))
+                         for a, b in zip(p[:-1], p[1:])], dtype=bool)
+    interior, motion = _motion_interior_states(space, p)
+    world = checker.world
+    ok = world.states_valid(p[1:])
+    bad_interior = motion[~world.states_valid(interior)]
+    ok[bad_interior] = False
+    return ok
 
 
 def check_path(world: World, space: ob.StateSpace, waypoints, count_factor: int | None = None) -> bool:

@@ -173,7 +173,8 @@ def best_neighbours(pmap) -> np.ndarray:
     return best
 
 
-def descend(pmap, start_cell, goal, origin, resolution, step_allowed=None, stop=None, best=None):
+def descend(pmap, start_cell, goal, origin, resolution, step_allowed=None, stop=None, best=None,
+            steps_allowed=None):
     """Steepest descent over the 8-connected grid from ``start_cell`` towards ``goal``.
 
     Each step moves to the neighbour of least potential (ties: first in
@@ -181,6 +182,12 @@ def descend(pmap, start_cell, goal, origin, resolution, step_allowed=None, stop=
     for which ``step_allowed(cell_from, cell_to)`` is false. Stops when the cell
     is closer than one ``resolution`` to ``goal``. ``best`` may pass a
     precomputed :func:`best_neighbours` of ``pmap``.
+
+    ``steps_allowed(cells)``, optional, answers ``step_allowed`` for every
+    step of a run of cells ((k + 1, 2) int array -> (k,) bool) in one call:
+    the descent then follows the best neighbours unchecked, checks the whole
+    run at once and resumes after the first refused step, where it scans the
+    other neighbours with ``step_allowed``. The cells visited are the same.
 
     Returns
     -------
@@ -193,31 +200,59 @@ def descend(pmap, start_cell, goal, origin, resolution, step_allowed=None, stop=
     """
     if best is None:
         best = best_neighbours(pmap)
-    nx, ny = pmap.shape
+    cell = (int(start_cell[0]), int(start_cell[1]))
+    visited = {cell}
+    if steps_allowed is None or step_allowed is None:
+        return _descend_run(pmap, best, cell, goal, origin, resolution, step_allowed, stop, visited)[:2]
+    cells: list = []
+    while True:
+        run, reason, revisit = _descend_run(pmap, best, cell, goal, origin, resolution, None, stop, set(visited))
+        tried = run + ([revisit] if revisit is not None else [])  # a revisit is refused only if its step is valid
+        refused = np.flatnonzero(~np.asarray(steps_allowed(np.array([cell] + tried)), dtype=bool)) if tried else []
+        if not len(refused):
+            return cells + run, reason
+        accepted = run[: refused[0]]
+        cells += accepted
+        visited.update(accepted)
+        cell = accepted[-1] if accepted else cell
+        nxt = _next_allowed(pmap, cell[0], cell[1], MOTIONS.tolist(), step_allowed)
+        if nxt is None:
+            return cells, "blocked"
+        if nxt in visited:
+            return cells, "local minimum"
+        visited.add(nxt)
+        cells.append(nxt)
+        cell = nxt
+
+
+def _descend_run(pmap, best, cell, goal, origin, resolution, step_allowed, stop, visited):
+    """The descent loop of :func:`descend` from ``cell``, ``visited`` holding the cells seen so far.
+
+    Returns ``(cells, reason, revisit)``; ``revisit`` is the cell a "local minimum" would have stepped to.
+    """
     motions = MOTIONS.tolist()
-    ix, iy = int(start_cell[0]), int(start_cell[1])
-    visited = {(ix, iy)}
+    ix, iy = cell
     cells = []
     gx, gy = float(goal[0]), float(goal[1])
     ox, oy = float(origin[0]), float(origin[1])
     while math.hypot(ox + ix * resolution - gx, oy + iy * resolution - gy) >= resolution:
         if stop is not None and stop():
-            return cells, "stopped"
+            return cells, "stopped", None
         k = int(best[ix, iy])
         if k < 0:
-            return cells, "blocked"
+            return cells, "blocked", None
         jx, jy = ix + motions[k][0], iy + motions[k][1]
         if step_allowed is not None and not step_allowed((ix, iy), (jx, jy)):
             nxt = _next_allowed(pmap, ix, iy, motions, step_allowed)
             if nxt is None:
-                return cells, "blocked"
+                return cells, "blocked", None
             jx, jy = nxt
         if (jx, jy) in visited:
-            return cells, "local minimum"
+            return cells, "local minimum", (jx, jy)
         visited.add((jx, jy))
         ix, iy = jx, jy
         cells.append((ix, iy))
-    return cells, "reached"
+    return cells, "reached", None
 
 
 def _next_allowed(pmap, ix, iy, motions, step_allowed):

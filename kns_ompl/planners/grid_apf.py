@@ -9,7 +9,8 @@ to the centimetre.
 Path: the exact start, then (if the start is off-grid) its nearest cell, then
 one cell per step until a cell is closer than one resolution to the goal, then
 the goal itself when it differs and the last motion is valid. A step is taken
-only along a valid motion (``SpaceInformation.checkMotion``); a descent that
+only along a valid motion (``SpaceInformation.checkMotion``, answered for a
+whole run of steps at once by :func:`~kns_ompl.ompl_adapter.motions_valid`); a descent that
 would revisit a cell (a local minimum or an oscillation) or has no admissible
 neighbour stops with an APPROXIMATE_SOLUTION ending at the waypoint closest to
 the goal, as does a planner termination condition that fires mid-way.
@@ -21,7 +22,7 @@ import numpy as np
 from ompl import base as ob
 
 from ..collision import World
-from ..ompl_adapter import array_to_state
+from ..ompl_adapter import array_to_state, motions_valid
 from . import _potentials as pot
 from ._base import PotentialFieldPlanner
 
@@ -108,7 +109,11 @@ class GridAPF(PotentialFieldPlanner):
         def allowed(c0, c1):
             return self.motion_valid(point(c0), point(c1))
 
-        cells, reason = pot.descend(pmap, cell0, goal, origin, res, allowed, stop=lambda: bool(ptc()), best=best)
+        def all_allowed(cells):  # the motions along a run of cells, in one vectorised check
+            return motions_valid(self._si, origin + cells * res)
+
+        cells, reason = pot.descend(pmap, cell0, goal, origin, res, allowed, stop=lambda: bool(ptc()), best=best,
+                                    steps_allowed=all_allowed)
         waypoints += [point(c) for c in cells]
         if reason == "reached" and not np.allclose(waypoints[-1], goal) and self.motion_valid(waypoints[-1], goal):
             waypoints.append(np.asarray(goal, float))

@@ -136,3 +136,45 @@ def test_planners_in_ompl_benchmark(tmp_path):
     assert len(rows) == 4
     assert {r[0] for r in rows} == {"geometric_GridAPF", "geometric_APF"}
     assert all(r[2] == 1 for r in rows)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_batch_checked_descent_visits_the_same_cells(seed):
+    # a noisy cone with walls: many refused steps, detours and revisits
+    rng = np.random.default_rng(seed)
+    xs, ys = np.meshgrid(np.arange(40.0), np.arange(30.0), indexing="ij")
+    pmap = np.hypot(xs - 35, ys - 25) + rng.uniform(0, 3.0, xs.shape)
+    wall = rng.random(xs.shape) < 0.15
+
+    def allowed(c0, c1):
+        return not wall[c1]
+
+    def all_allowed(cells):
+        return ~wall[cells[1:, 0], cells[1:, 1]]
+
+    for start in [(0, 0), (5, 20), (20, 3)]:
+        one_by_one = pot.descend(pmap, start, (35.0, 25.0), (0.0, 0.0), 1.0, allowed)
+        batched = pot.descend(pmap, start, (35.0, 25.0), (0.0, 0.0), 1.0, allowed, steps_allowed=all_allowed)
+        assert batched == one_by_one
+
+
+def test_grid_apf_checks_its_path_in_batches(monkeypatch):
+    from kns_ompl.ompl_adapter import FclStateValidityChecker
+
+    calls = []
+    is_valid = FclStateValidityChecker.isValid
+    monkeypatch.setattr(FclStateValidityChecker, "isValid", lambda self, s: calls.append(1) or is_valid(self, s))
+    result, problem = plan("SE09", "grid-apf")
+    assert result.exact and len(result.path) == 172
+    assert len(calls) <= 4  # start and goal; was ~490 (one per state along each step)
+    # the same path as per-step checkMotion calls
+    planner = GridAPF(problem.si)
+    origin, res, pmap, best = planner.potential(problem.scenario.goal, problem.scenario.start)
+    cell0 = np.rint((problem.scenario.start - origin) / res).astype(int)
+    cells, _ = pot.descend(pmap, cell0, problem.scenario.goal, origin, res,
+                           lambda c0, c1: planner.motion_valid(origin + np.asarray(c0) * res,
+                                                               origin + np.asarray(c1) * res), best=best)
+    points = origin + np.array(cells) * res
+    first = int(np.flatnonzero((result.path == points[0]).all(axis=1))[0])
+    np.testing.assert_array_equal(result.path[first:first + len(points)], points)
+    assert len(result.path) - len(points) - first <= 1  # then at most the goal
