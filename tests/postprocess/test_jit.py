@@ -1,0 +1,62 @@
+"""Lazy numba: no import for small paths or ``import kns_ompl``, caches in the user cache directory."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from kns_ompl.postprocess import _jit
+
+PACKAGE = Path(_jit.__file__).resolve().parents[1]
+
+
+def _run(code: str, **env) -> str:
+    r = subprocess.run([sys.executable, "-c", code], env={**os.environ, **env}, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr[-2000:]
+    return r.stdout.strip()
+
+
+def test_small_paths_and_import_load_no_numba_ompl_or_plotting():
+    out = _run(
+        "import sys, numpy as np; import kns_ompl; heavy = {m for m in ('ompl', 'fcl', 'numba') if m in sys.modules}; "
+        "from kns_ompl import postprocess; p = np.cumsum(np.ones((200, 2)), axis=0); "
+        "postprocess.apply('kns', p); postprocess.apply('rdp', p); postprocess.apply('kns-safe', p, "
+        "postprocess.PathChecker(kns_ompl.World())); "
+        "print(sorted(heavy), 'numba' in sys.modules, 'matplotlib' in sys.modules, 'tqdm' in sys.modules)",
+        KNS_OMPL_JIT="auto")
+    assert out == "[] False False False"
+
+
+def test_policy_from_the_environment():
+    code = "from kns_ompl.postprocess import _jit; print(_jit.MODE, _jit.USE_JIT, _jit.JIT_MIN_WAYPOINTS)"
+    assert _run(code, KNS_OMPL_JIT="off").split()[:2] == ["off", "False"]
+    assert _run(code, KNS_OMPL_JIT="auto", KNS_OMPL_DISABLE_JIT="1").split()[:2] == ["off", "False"]
+    assert _run(code, KNS_OMPL_JIT="on", KNS_OMPL_JIT_MIN_WAYPOINTS="7").split() == ["on", str(_jit.HAVE_NUMBA), "7"]
+    assert _run(code, KNS_OMPL_JIT="bogus", KNS_OMPL_JIT_MIN_WAYPOINTS="x").split()[::2] == ["auto", "100000"]
+
+
+def test_cache_dir_follows_the_environment(monkeypatch, tmp_path):
+    monkeypatch.setenv("KNS_OMPL_CACHE_DIR", str(tmp_path / "c"))
+    assert _jit.cache_dir() == tmp_path / "c"
+    monkeypatch.delenv("KNS_OMPL_CACHE_DIR")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    if sys.platform.startswith("linux"):
+        assert _jit.cache_dir() == tmp_path / "kns-ompl"
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not _jit.HAVE_NUMBA, reason="numba not installed")
+def test_compiled_kernels_cache_in_the_user_cache_dir_not_the_package(tmp_path):
+    start = time.time()
+    out = _run("import sys, numpy as np; from kns_ompl import postprocess; from kns_ompl.postprocess import _jit; "
+               "p = np.cumsum(np.ones((500, 2)), axis=0); p[::7, 1] += 1; "
+               "postprocess.apply('kns', p, threshold=45); print(_jit.loaded(), 'numba' in sys.modules)",
+               KNS_OMPL_JIT="on", KNS_OMPL_CACHE_DIR=str(tmp_path))
+    assert out == "True True"
+    assert list(tmp_path.rglob("*.nbi")) and list(tmp_path.rglob("*.nbc"))
+    assert not [f for f in PACKAGE.rglob("*.nb[ic]") if f.stat().st_mtime >= start]
