@@ -6,8 +6,12 @@ walk) it times
 * ``np.copy`` of the path (memory-bandwidth floor),
 * a plain Python loop (Pseudocode 2 literally, ``math.acos``; only up to
   10^5 waypoints, marked skipped above; list conversion not timed),
-* the vectorised numpy/arccos reference (``_kns_mask_numpy``),
-* the public ``kns_mask`` (compiled fast path when numba is available),
+* the vectorised numpy reference (``_kns_mask_numpy``, atan2 of cross and
+  dot; what paths below ``JIT_MIN_WAYPOINTS`` get until numba is loaded),
+* the kernel ``kns_mask`` and the public ``postprocess.apply("kns", p)``
+  (validation, kernel, rows out), both with the compiled kernels loaded
+  (``_jit.load()`` first: a long-running process, or one that called
+  ``postprocess.warm_up()``),
 
 and prints medians [ms] and ratios to ``np.copy``.
 
@@ -35,6 +39,7 @@ except ImportError:  # run as a script / imported by file path
 
 C.ensure_repo_on_path()
 
+from kns_ompl import postprocess  # noqa: E402
 from kns_ompl.postprocess import _jit  # noqa: E402
 from kns_ompl.postprocess import _kns_kernel as K  # noqa: E402
 
@@ -44,7 +49,7 @@ QUICK_SIZES = (10**3, 10**4)
 PYTHON_LOOP_MAX_N = 10**5
 THRESHOLD_DEG = K.DEFAULT_THRESHOLD_DEG
 RULE = "pseudocode"
-METHODS = ("np.copy", "python_loop", "numpy_ref", "kns_mask")
+METHODS = ("np.copy", "python_loop", "numpy_ref", "kns_mask", "apply")
 
 
 def kns_python_loop(pts: list, threshold_deg: float) -> list:
@@ -74,13 +79,14 @@ def kns_python_loop(pts: list, threshold_deg: float) -> list:
 def _jit_warmup() -> dict:
     """First calls on tiny inputs: compile (or load from cache) all kernels."""
     info = {"use_jit": _jit.USE_JIT}
+    info["load_ms"] = C.first_call_ms(_jit.load)  # numba import, dispatchers created
     tiny2 = C.make_path("random_walk", 16)
     tiny3 = np.cumsum(np.ones((16, 3)), axis=0)
     info["first_call_2d_ms"] = C.first_call_ms(lambda: K.kns_mask(tiny2))
     info["first_call_nd_ms"] = C.first_call_ms(lambda: K.kns_mask(tiny3))
     info["second_call_2d_ms"] = C.first_call_ms(lambda: K.kns_mask(tiny2))
     hits = misses = 0
-    for name in ("_kns_classify_2d", "_kns_classify_nd", "_kns_exact_cos"):
+    for name in ("_kns_classify_2d", "_kns_classify_nd", "_kns_exact_parts", "_gather_rows"):
         stats = getattr(getattr(K, name), "stats", None)
         if stats is not None:
             hits += sum(stats.cache_hits.values())
@@ -117,7 +123,9 @@ def run(quick: bool = False) -> list[dict]:
             timings["numpy_ref"] = (t, True)
             t = C.time_call(lambda: K.kns_mask(p, THRESHOLD_DEG, RULE))
             timings["kns_mask"] = (t, bool(np.array_equal(t["result"], ref)))
-            copy_ms = timings["np.copy"][0]["median_ms"]
+            t = C.time_call(lambda: postprocess.apply("kns", p, threshold=THRESHOLD_DEG, rule=RULE))
+            timings["apply"] = (t, bool(np.array_equal(t["result"], p[ref])))
+            copy_ms = timings["np.copy"][0]["min_ms"]
             for method in METHODS:
                 t, same = timings[method]
                 row = dict(base, method=method, skipped=t is None, same_as_ref=same)
@@ -126,13 +134,13 @@ def run(quick: bool = False) -> list[dict]:
                 else:
                     res = t["result"]
                     kept = None if method == "np.copy" else (
-                        len(res) if isinstance(res, list) else int(np.count_nonzero(res))
+                        len(res) if isinstance(res, list) or res.ndim == 2 else int(np.count_nonzero(res))
                     )
                     row.update(
                         median_ms=t["median_ms"],
                         min_ms=t["min_ms"],
                         repeats=t["repeats"],
-                        ratio_vs_copy=C.ratio(t["median_ms"], copy_ms),
+                        ratio_vs_copy=C.ratio(t["min_ms"], copy_ms),  # minima: least disturbed by load
                         kept=kept,
                     )
                 rows.append(row)
@@ -147,10 +155,11 @@ def print_report(rows: list[dict]) -> None:
         "median [ms] (ratio to np.copy)"
     )
     print(
-        "JIT: use_jit={use_jit}, first call 2-D {a:.1f} ms, n-D {b:.1f} ms "
+        "JIT: use_jit={use_jit}, load {ld:.0f} ms, first call 2-D {a:.1f} ms, n-D {b:.1f} ms "
         "(compile or cache load; numba cache hits={h}, misses={m}), "
         "second call {c:.3f} ms".format(
             use_jit=warmup["use_jit"],
+            ld=warmup["load_ms"],
             a=warmup["first_call_2d_ms"],
             b=warmup["first_call_nd_ms"],
             c=warmup["second_call_2d_ms"],
@@ -166,7 +175,7 @@ def print_report(rows: list[dict]) -> None:
         line = [kind, f"{n:,}"]
         for method in METHODS:
             r = ms[method]
-            cell = C.fmt_ms(r["median_ms"])
+            cell = C.fmt_ms(r["min_ms"])
             if method != "np.copy" and not r["skipped"]:
                 cell += f" ({C.fmt_ratio(r['ratio_vs_copy'])})"
             line.append(cell)

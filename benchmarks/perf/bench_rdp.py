@@ -4,8 +4,11 @@ Same 2-D paths as ``bench_kns.py`` (seeded random walk, 8-connected grid
 walk; 10^3..10^6 waypoints), epsilon = ``EPSILON``.  Times, array in ->
 result out:
 
-* ``line`` / ``segment``: public ``rdp_mask`` (compiled when numba is
-  available), and ``*_numpy``: the pure-numpy fallback;
+* ``line`` / ``segment``: the kernel ``rdp_mask`` and ``apply_*``: the public
+  ``postprocess.apply("rdp", p, variant=...)`` (validation, kernel, rows
+  out), both with the compiled kernels loaded (``_jit.load()`` first), and
+  ``*_numpy``: the pure-numpy implementation (paths below
+  ``JIT_MIN_WAYPOINTS`` until numba is loaded);
 * ``shapely``: ``get_coordinates(simplify(linestrings(p), eps,
   preserve_topology=False))`` (GEOS Douglas-Peucker, segment distance);
 * ``simplification``: ``simplification.cutil.simplify_coords`` (Rust);
@@ -38,6 +41,7 @@ except ImportError:  # run as a script / imported by file path
 
 C.ensure_repo_on_path()
 
+from kns_ompl import postprocess  # noqa: E402
 from kns_ompl.postprocess import _jit  # noqa: E402
 from kns_ompl.postprocess import _rdp_kernel as R  # noqa: E402
 
@@ -48,7 +52,8 @@ EPSILON = 1.0
 #: Largest path [waypoints] timed with the PyPI ``rdp`` package.
 RDP_PKG_MAX_N = 10**4
 METHODS = (
-    "line", "segment", "line_numpy", "segment_numpy", "shapely", "simplification", "rdp_pkg",
+    "line", "segment", "apply_line", "apply_segment", "line_numpy", "segment_numpy", "shapely", "simplification",
+    "rdp_pkg",
 )
 
 try:
@@ -78,6 +83,7 @@ def _rdp_pkg_mask(p: np.ndarray, eps: float) -> np.ndarray:
 
 def _jit_warmup() -> dict:
     info = {"use_jit": _jit.USE_JIT}
+    info["load_ms"] = C.first_call_ms(_jit.load)
     tiny2 = C.make_path("random_walk", 32)
     tiny3 = np.cumsum(np.ones((32, 3)), axis=0)
     info["first_call_line_2d_ms"] = C.first_call_ms(lambda: R.rdp_mask(tiny2, 0.1, "line"))
@@ -109,6 +115,8 @@ def run(quick: bool = False) -> list[dict]:
             res: dict = {}
             res["line"] = C.time_call(lambda: R.rdp_mask(p, eps, "line"))
             res["segment"] = C.time_call(lambda: R.rdp_mask(p, eps, "segment"))
+            res["apply_line"] = C.time_call(lambda: postprocess.apply("rdp", p, epsilon=eps, variant="line"))
+            res["apply_segment"] = C.time_call(lambda: postprocess.apply("rdp", p, epsilon=eps, variant="segment"))
             res["line_numpy"] = C.time_call(lambda: R._rdp_mask_numpy(p, eps, "line"), min_repeats=3)
             res["segment_numpy"] = C.time_call(
                 lambda: R._rdp_mask_numpy(p, eps, "segment"), min_repeats=3
@@ -131,10 +139,12 @@ def run(quick: bool = False) -> list[dict]:
                 else bool(np.array_equal(p[seg], res["shapely"]["result"])),
                 "line_numpy": bool(np.array_equal(line, res["line_numpy"]["result"])),
                 "segment_numpy": bool(np.array_equal(seg, res["segment_numpy"]["result"])),
+                "apply_line": bool(np.array_equal(p[line], res["apply_line"]["result"])),
+                "apply_segment": bool(np.array_equal(p[seg], res["apply_segment"]["result"])),
                 "simplification": None if res["simplification"] is None
                 else bool(np.array_equal(p[seg], np.asarray(res["simplification"]["result"]))),
             }
-            shp_ms = res["shapely"]["median_ms"] if res["shapely"] else None
+            shp_ms = res["shapely"]["min_ms"] if res["shapely"] else None
             for method in METHODS:
                 t = res[method]
                 row = dict(base, method=method, skipped=t is None, agrees=agrees.get(method))
@@ -147,7 +157,7 @@ def run(quick: bool = False) -> list[dict]:
                         median_ms=t["median_ms"],
                         min_ms=t["min_ms"],
                         repeats=t["repeats"],
-                        ratio_vs_shapely=C.ratio(t["median_ms"], shp_ms),
+                        ratio_vs_shapely=C.ratio(t["min_ms"], shp_ms),  # minima: least disturbed by load
                         kept=kept,
                     )
                 rows.append(row)
@@ -174,7 +184,7 @@ def print_report(rows: list[dict]) -> None:
         line = [kind, f"{n:,}"]
         for method in METHODS:
             r = ms[method]
-            cell = C.fmt_ms(r["median_ms"])
+            cell = C.fmt_ms(r["min_ms"])
             if method != "shapely" and not r["skipped"]:
                 cell += f" ({C.fmt_ratio(r['ratio_vs_shapely'])})"
             line.append(cell)

@@ -1,9 +1,11 @@
 """Run every ``benchmarks/perf`` benchmark and write the combined tables to ``docs/performance.md``.
 
 Each benchmark measures ours against its peers on the same input in the same
-run (medians, ratios of medians); this driver adds the machine (core count,
-load, package versions), the command line and a summary of the issue's
-targets, met or missed.
+run (minima of repeated calls, ratios of minima; whole processes: medians);
+this driver adds the machine (core count, load, package versions), the
+command line and a summary of the targets, met or missed. ``api`` measures
+what users call (whole commands, first calls in fresh processes, public
+functions); the ``kns``/``rdp`` tables put ``apply`` beside the kernels.
 
 Usage::
 
@@ -26,13 +28,17 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
 import _common as C  # noqa: E402
+import bench_api  # noqa: E402
 import bench_grid_apf  # noqa: E402
 import bench_harness  # noqa: E402
 import bench_kns  # noqa: E402
 import bench_rdp  # noqa: E402
 import bench_validity  # noqa: E402
 
+# The harness rows (``bench_harness``: per-run overhead vs ``ompl.tools.Benchmark``, ``--jobs`` speed-up vs
+# a CPU calibration) belong to the run loop's owner; this driver only calls its run/targets/markdown.
 BENCHES = {
+    "api": bench_api,
     "kns": bench_kns,
     "rdp": bench_rdp,
     "grid_apf": bench_grid_apf,
@@ -40,9 +46,14 @@ BENCHES = {
     "harness": bench_harness,
 }
 PACKAGES = ("kns-ompl", "numpy", "numba", "shapely", "simplification", "rdp", "ompl", "python-fcl")
-#: KNS target: kns_mask / np.copy [-] at KNS_TARGET_N waypoints.
+#: KNS targets: kns_mask / np.copy [-] at KNS_TARGET_N waypoints; apply("kns") / np.copy at
+#: KNS_TARGET_N and at KNS_SMALL_N (or at most KNS_SMALL_US [us] there).
 KNS_TARGET = 5.0
 KNS_TARGET_N = 10**6
+KNS_APPLY_TARGET = 3.0
+KNS_SMALL_N = 10**3
+KNS_SMALL_TARGET = 10.0
+KNS_SMALL_US = 15.0
 #: RDP target: each variant / shapely [-] (at most 1: at least as fast).
 RDP_TARGET = 1.0
 DEFAULT_OUT = C.REPO_ROOT / "docs" / "performance.md"
@@ -68,17 +79,18 @@ def _by_size(rows: list[dict]) -> dict:
 
 
 def kns_markdown(rows: list[dict]) -> str:
-    lines = ["| path | N | `np.copy` | plain Python loop | numpy/arccos reference | `kns_mask` (ours) "
-             "| ours / `np.copy` | kept | ours == reference |",
-             "|---|---:|---:|---:|---:|---:|---:|---:|---|"]
+    lines = ["| path | N | `np.copy` | plain Python loop | numpy reference | `kns_mask` (ours) "
+             "| ours / `np.copy` | `apply(\"kns\")` | apply / `np.copy` | kept | ours == reference |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
     for (kind, n), m in _by_size(rows).items():
         loop = m["python_loop"]
-        loop_cell = "skipped" if loop["skipped"] else C.fmt_ms(loop["median_ms"])
+        loop_cell = "skipped" if loop["skipped"] else C.fmt_ms(loop["min_ms"])
         lines.append(
-            f"| {kind} | {n:,} | {C.fmt_ms(m['np.copy']['median_ms'])} | {loop_cell} "
-            f"| {C.fmt_ms(m['numpy_ref']['median_ms'])} | {C.fmt_ms(m['kns_mask']['median_ms'])} "
-            f"| {C.fmt_ratio(m['kns_mask']['ratio_vs_copy'])} | {m['kns_mask']['kept']:,} "
-            f"| {_yn(m['kns_mask']['same_as_ref'])} |")
+            f"| {kind} | {n:,} | {C.fmt_ms(m['np.copy']['min_ms'])} | {loop_cell} "
+            f"| {C.fmt_ms(m['numpy_ref']['min_ms'])} | {C.fmt_ms(m['kns_mask']['min_ms'])} "
+            f"| {C.fmt_ratio(m['kns_mask']['ratio_vs_copy'])} | {C.fmt_ms(m['apply']['min_ms'])} "
+            f"| {C.fmt_ratio(m['apply']['ratio_vs_copy'])} | {m['kns_mask']['kept']:,} "
+            f"| {_yn(m['kns_mask']['same_as_ref'] and m['apply']['same_as_ref'])} |")
     return "\n".join(lines)
 
 
@@ -86,28 +98,40 @@ def kns_targets(rows: list[dict]) -> list[dict]:
     sizes = _by_size(rows)
     out = []
     for kind in dict.fromkeys(k for k, _ in sizes):
-        what = f"KNS `kns_mask` on a {kind} of {KNS_TARGET_N:,} waypoints, / `np.copy`"
+        what = f"KNS kernel `kns_mask` on a {kind} of {KNS_TARGET_N:,} waypoints, / `np.copy`"
         r = sizes.get((kind, KNS_TARGET_N), {}).get("kns_mask")
+        a = sizes.get((kind, KNS_TARGET_N), {}).get("apply")
         if r is None:
             out.append({"what": what, "value": "not run (--quick)", "target": f"<= {KNS_TARGET:.0f}x", "met": None})
-            continue
-        out.append({"what": what, "value": C.fmt_ratio(r["ratio_vs_copy"]), "target": f"<= {KNS_TARGET:.0f}x",
-                    "met": r["ratio_vs_copy"] <= KNS_TARGET and r["same_as_ref"]})
+        else:
+            out.append({"what": what, "value": C.fmt_ratio(r["ratio_vs_copy"]), "target": f"<= {KNS_TARGET:.0f}x",
+                        "met": r["ratio_vs_copy"] <= KNS_TARGET and r["same_as_ref"]})
+            out.append({"what": f"`apply(\"kns\")` on a {kind} of {KNS_TARGET_N:,} waypoints, / `np.copy`",
+                        "value": C.fmt_ratio(a["ratio_vs_copy"]), "target": f"<= {KNS_APPLY_TARGET:.0f}x",
+                        "met": a["ratio_vs_copy"] <= KNS_APPLY_TARGET and a["same_as_ref"]})
+        s = sizes.get((kind, KNS_SMALL_N), {}).get("apply")
+        if s is not None:
+            us = 1e3 * s["min_ms"]
+            out.append({"what": f"`apply(\"kns\")` on a {kind} of {KNS_SMALL_N:,} waypoints ({us:.1f} us), / `np.copy`",
+                        "value": C.fmt_ratio(s["ratio_vs_copy"]),
+                        "target": f"<= {KNS_SMALL_TARGET:.0f}x or <= {KNS_SMALL_US:.0f} us",
+                        "met": (s["ratio_vs_copy"] <= KNS_SMALL_TARGET or us <= KNS_SMALL_US) and s["same_as_ref"]})
     return out
 
 
-RDP_COLUMNS = ("line", "segment", "line_numpy", "segment_numpy", "shapely", "simplification", "rdp_pkg")
+RDP_COLUMNS = ("line", "segment", "apply_line", "apply_segment", "line_numpy", "segment_numpy", "shapely",
+               "simplification", "rdp_pkg")
 
 
 def rdp_markdown(rows: list[dict]) -> str:
-    head = ("| path | N | ours `line` | ours `segment` | numpy `line` | numpy `segment` | shapely (GEOS) "
-            "| simplification | `rdp` package | line == `rdp` | segment == shapely |")
+    head = ("| path | N | ours `line` | ours `segment` | `apply` line | `apply` segment | numpy `line` "
+            "| numpy `segment` | shapely (GEOS) | simplification | `rdp` package | line == `rdp` | segment == shapely |")
     lines = [head, "|---|---:|" + "---:|" * len(RDP_COLUMNS) + "---|---|"]
     for (kind, n), m in _by_size(rows).items():
         cells = []
         for method in RDP_COLUMNS:
             r = m[method]
-            cell = "skipped" if r["skipped"] else C.fmt_ms(r["median_ms"])
+            cell = "skipped" if r["skipped"] else C.fmt_ms(r["min_ms"])
             if method != "shapely" and not r["skipped"]:
                 cell += f" ({C.fmt_ratio(r['ratio_vs_shapely'])})"
             cells.append(cell)
@@ -120,15 +144,13 @@ def rdp_targets(rows: list[dict]) -> list[dict]:
     sizes = _by_size(rows)
     out = []
     for variant in ("line", "segment"):
-        ratios = [m[variant]["ratio_vs_shapely"] for m in sizes.values()]
-        worst = max(ratios)
-        top = max(n for _, n in sizes)
-        at_top = max(m[variant]["ratio_vs_shapely"] for (_, n), m in sizes.items() if n == top)
-        numpy_ok = all(m[f"{variant}_numpy"]["agrees"] for m in sizes.values())
-        out.append({"what": f"RDP `{variant}` / shapely, {top:,} waypoints (worst over all sizes: "
-                            f"{C.fmt_ratio(worst)})",
-                    "value": C.fmt_ratio(at_top), "target": f"<= {RDP_TARGET:.0f}x",
-                    "met": worst <= RDP_TARGET and numpy_ok})
+        for method, label in ((variant, "kernel"), (f"apply_{variant}", "`apply(\"rdp\")`")):
+            ratios = [m[method]["ratio_vs_shapely"] for m in sizes.values()]
+            ns = sorted({n for _, n in sizes})
+            ok = all(m[f"{variant}_numpy"]["agrees"] and m[method]["agrees"] is not False for m in sizes.values())
+            out.append({"what": f"RDP {label} `{variant}` / shapely, worst over N = {ns[0]:,} .. {ns[-1]:,}",
+                        "value": C.fmt_ratio(max(ratios)), "target": f"<= {RDP_TARGET:.0f}x",
+                        "met": max(ratios) <= RDP_TARGET and ok})
     return out
 
 
@@ -176,18 +198,25 @@ def main(argv: list[str] | None = None) -> int:
 
     targets: list[dict] = []
     sections = []
+    if "api" in results:
+        targets += bench_api.targets(results["api"])
+        sections.append(("What users call: start-up, first call, fresh processes (`benchmarks/perf/bench_api.py`)",
+                         "", bench_api.markdown(results["api"])))
     if "kns" in results:
         targets += kns_targets(results["kns"])
         sections.append(("KNS waypoint reduction (`kns_ompl.postprocess._kns_kernel`)",
-                         "Median [ms]; ratio to `np.copy` of the same path (the memory-bandwidth floor). "
-                         f"Threshold {bench_kns.THRESHOLD_DEG} deg, rule `{bench_kns.RULE}`.",
+                         "Minimum [ms] of repeated calls; ratio to `np.copy` of the same path (the memory-bandwidth "
+                         f"floor). Threshold {bench_kns.THRESHOLD_DEG} deg, rule `{bench_kns.RULE}`. `kns_mask` and "
+                         "`apply` with the compiled kernels loaded (a long-running process, or after "
+                         "`postprocess.warm_up()`); the numpy reference is what smaller paths get before that.",
                          kns_markdown(results["kns"])))
     if "rdp" in results:
         targets += rdp_targets(results["rdp"])
         sections.append(("RDP (`kns_ompl.postprocess._rdp_kernel`)",
-                         f"Median [ms] (ratio to shapely), epsilon {bench_rdp.EPSILON}. `line`: distance to the "
+                         f"Minimum [ms] (ratio to shapely), epsilon {bench_rdp.EPSILON}. `line`: distance to the "
                          "line through the end points (the `rdp` package's rule); `segment`: distance to the "
-                         "segment (shapely's and simplification's rule). numpy = the pure-numpy fallback.",
+                         "segment (shapely's and simplification's rule). Ours and `apply` with the compiled "
+                         "kernels loaded; numpy = the pure-numpy implementation (before they are loaded).",
                          rdp_markdown(results["rdp"])))
     if "grid_apf" in results:
         t = bench_grid_apf.target(results["grid_apf"])
@@ -202,6 +231,7 @@ def main(argv: list[str] | None = None) -> int:
                          "Median cost per call through `SpaceInformation` into the Python checker; ratio = "
                          "plain-Python analytic checker / ours (above 1: ours is faster).",
                          bench_validity.markdown(results["validity"])))
+    # ---- harness rows: owned by the run loop's engineer (bench_harness.run/targets/markdown) ----
     if "harness" in results:
         targets += bench_harness.targets(results["harness"])
         sections.append(("Benchmark harness (`kns-ompl bench`)", "", bench_harness.markdown(results["harness"])))
@@ -211,8 +241,10 @@ def main(argv: list[str] | None = None) -> int:
         "# Performance",
         "",
         "Every row measures ours and its peers on the same input in the same process, one after the other: "
-        "medians of repeated calls after one untimed warm-up, and ratios of those medians. The machine is a "
-        "shared 2-core VM, so absolute times move between runs; the ratios are the comparison.",
+        "minima of repeated calls after one untimed warm-up (the least disturbed by other load), and ratios "
+        "of those minima; whole processes are medians of several runs, beside calibration processes that show "
+        "the load. The machine is a shared 2-core VM, so absolute times move between runs; the ratios are the "
+        "comparison.",
         "",
         f"Produced by `{command}` on {datetime.date.today().isoformat()} "
         f"({sum(seconds.values()):.0f} s: " + ", ".join(f"{k} {v:.0f} s" for k, v in seconds.items()) + ").",
