@@ -241,39 +241,42 @@ def targets(res: dict) -> list[dict]:
     return out
 
 
+def _table(head: list[str], rows: list[list]) -> list[str]:
+    """Markdown table lines: the first column left-aligned, the others right-aligned."""
+    return ["| " + " | ".join(head) + " |", "|---|" + "---:|" * (len(head) - 1)] + [
+        "| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+
+
 def markdown(res: dict) -> str:
     lines = ["Whole processes, median of the runs [ms]; the calibrations show the machine's load (wall above CPU: "
-             "the process waited for a core).", "",
-             "| command | wall median | wall min | CPU median | runs |", "|---|---:|---:|---:|---:|"]
-    for r in res["startup"]:
-        lines.append(f"| `{r['command']}` | {r['wall_median_ms']:.0f} | {r['wall_min_ms']:.0f} | "
-                     f"{r['cpu_median_ms']:.0f} | {r['runs']} |")
+             "the process waited for a core).", ""]
+    lines += _table(["command", "wall median", "wall min", "CPU median", "runs"],
+                    [[f"`{r['command']}`", f"{r['wall_median_ms']:.0f}", f"{r['wall_min_ms']:.0f}",
+                      f"{r['cpu_median_ms']:.0f}", r["runs"]] for r in res["startup"]])
     imp = res["importtime"]
     lines += ["", f"`python -X importtime` of `kns-ompl plan SE01 --json` (all imports: "
-                  f"{imp[0]['total_ms'] if imp else 0:.0f} ms), top entries at nesting depth 0-1:", "",
-              "| module | depth | cumulative [ms] | self [ms] |", "|---|---:|---:|---:|"]
-    for e in imp:
-        lines.append(f"| `{e['module']}` | {e['depth']} | {e['cumulative_ms']:.1f} | {e['self_ms']:.1f} |")
+                  f"{imp[0]['total_ms'] if imp else 0:.0f} ms), top entries at nesting depth 0-1:", ""]
+    lines += _table(["module", "depth", "cumulative [ms]", "self [ms]"],
+                    [[f"`{e['module']}`", e["depth"], f"{e['cumulative_ms']:.1f}", f"{e['self_ms']:.1f}"]
+                     for e in imp])
     lines += ["", f"First call in a fresh process: `from kns_ompl import postprocess`, then `apply(\"kns\")` twice on "
-                  f"{FIRST_CALL_N} waypoints; medians over the processes [ms].", "",
-              "| `KNS_OMPL_JIT` | import | first call | second call | numba imported |", "|---|---:|---:|---:|---|"]
-    for r in res["first_call"]:
-        lines.append(f"| `{r['mode']}` | {r['import_ms']:.0f} | {r['first_ms']:.2f} | {r['second_ms']:.3f} | "
-                     f"{'yes' if r['numba_imported'] else 'no'} |")
+                  f"{FIRST_CALL_N} waypoints; medians over the processes [ms].", ""]
+    lines += _table(["`KNS_OMPL_JIT`", "import", "first call", "second call", "numba imported"],
+                    [[f"`{r['mode']}`", f"{r['import_ms']:.0f}", f"{r['first_ms']:.2f}", f"{r['second_ms']:.3f}",
+                      "yes" if r["numba_imported"] else "no"] for r in res["first_call"]])
     fresh = res["fresh"]
     lines += ["", f"A fresh process under the default policy (numba loaded: {'yes' if fresh['numba_loaded'] else 'no'}; "
                   f"it loads for paths of {fresh['min_waypoints']:,} waypoints or more, or on `warm_up()`): "
-                  "minimum [ms] (ratio).", "",
-              "| N | `np.copy` | `apply(\"kns\")` | shapely simplify | `apply(\"rdp\")` line | "
-              "`apply(\"rdp\")` segment |", "|---:|---:|---:|---:|---:|---:|"]
-    for r in fresh["rows"]:
-        lines.append(f"| {r['n']:,} | {C.fmt_ms(r['np.copy'])} | {C.fmt_ms(r['kns'])} "
-                     f"({C.fmt_ratio(r['kns'] / r['np.copy'])} copy) | {C.fmt_ms(r['shapely'])} | "
-                     f"{C.fmt_ms(r['rdp_line'])} ({C.fmt_ratio(r['rdp_line'] / r['shapely'])}) | "
-                     f"{C.fmt_ms(r['rdp_segment'])} ({C.fmt_ratio(r['rdp_segment'] / r['shapely'])}) |")
-    lines += ["", "| public call | minimum [ms] | |", "|---|---:|---|"]
-    for r in res["in_process"]:
-        lines.append(f"| `{r['call']}` | {C.fmt_ms(r['min_ms'])} | {r['note']} |")
+                  "minimum [ms] (ratio).", ""]
+    lines += _table(["N", "`np.copy`", "`apply(\"kns\")`", "shapely simplify", "`apply(\"rdp\")` line",
+                     "`apply(\"rdp\")` segment"],
+                    [[f"{r['n']:,}", C.fmt_ms(r["np.copy"]),
+                      f"{C.fmt_ms(r['kns'])} ({C.fmt_ratio(r['kns'] / r['np.copy'])} copy)", C.fmt_ms(r["shapely"]),
+                      f"{C.fmt_ms(r['rdp_line'])} ({C.fmt_ratio(r['rdp_line'] / r['shapely'])})",
+                      f"{C.fmt_ms(r['rdp_segment'])} ({C.fmt_ratio(r['rdp_segment'] / r['shapely'])})"]
+                     for r in fresh["rows"]])
+    lines += [""] + _table(["public call", "minimum [ms]", ""],
+                           [[f"`{r['call']}`", C.fmt_ms(r["min_ms"]), r["note"]] for r in res["in_process"]])
     return "\n".join(lines)
 
 

@@ -59,6 +59,33 @@ RDP_TARGET = 1.0
 DEFAULT_OUT = C.REPO_ROOT / "docs" / "performance.md"
 
 
+DESIGN = """\
+- **Validation, once.** `postprocess.apply(name, path)` validates the array once (`as_waypoints`: real numbers,
+  2-D, finite; ragged, string and complex input is a `PathError`). Finiteness costs no pass of its own for `kns`
+  and `rdp`: a NaN or infinity always reaches the steps the KNS pass computes, and RDP's min/max pass (which
+  decides its rescaling) propagates it; the offending waypoint is looked for only then. Other post-processors
+  get one `np.isfinite(p).all()`.
+- **Rows out, no mask copy.** The compiled KNS and RDP paths write the kept rows into the result with a
+  branch-free copy loop (`_gather_rows`); the numpy paths index with the mask.
+- **numba only when it pays.** `import kns_ompl` imports no OMPL, FCL or numba (names load on first use), and
+  `kernel`-registered loops are plain Python until `_jit.load()`. With the default `KNS_OMPL_JIT=auto` a path
+  of at least `JIT_MIN_WAYPOINTS` (100,000) waypoints loads numba and the compiled kernels; smaller paths run
+  the numpy implementations and never wait for a JIT. Once loaded (by such a call, by
+  `postprocess.warm_up()`, which the benchmark harness calls, or `KNS_OMPL_JIT=on`), every call uses them.
+  `KNS_OMPL_JIT=off` (or `KNS_OMPL_DISABLE_JIT=1`) never loads them.
+- **Kernel cache** in the user cache directory: `$KNS_OMPL_CACHE_DIR`, else `$XDG_CACHE_HOME/kns-ompl` or
+  `~/.cache/kns-ompl` (macOS `~/Library/Caches/kns-ompl`, Windows `%LOCALAPPDATA%\\kns-ompl\\Cache`); never the
+  installed package or the checkout. Unwritable: compiled without a cache.
+- **Command start-up.** The CLI registers every subcommand without importing OMPL (planner names are looked up
+  when `--planner` is checked, the version when `--version` is asked); `scenarios` never imports OMPL or FCL.
+- **Grid APF** checks each run of descent steps with one `motions_valid` call: the states OMPL's
+  `DiscreteMotionValidator` would test, bit for bit, through `World.states_valid` (a motion validator offering
+  `motions_valid(waypoints)` answers itself), instead of one Python `isValid` per state.
+- **KNS ties**: angles are `atan2(|u x v|, u . v)` of power-of-two-scaled steps (exact grid angles, any
+  scale), and `theta <= threshold` allows 1e-9 deg, so an exact 45 deg corner at threshold 45 follows the rule.
+"""
+
+
 def _yn(flag) -> str:
     return {True: "yes", False: "NO", None: "-"}[flag]
 
@@ -250,6 +277,10 @@ def main(argv: list[str] | None = None) -> int:
         f"({sum(seconds.values()):.0f} s: " + ", ".join(f"{k} {v:.0f} s" for k, v in seconds.items()) + ").",
         "",
         machine_markdown(info, load_end),
+        "",
+        "## What runs when",
+        "",
+        DESIGN,
         "",
         "## Targets",
         "",

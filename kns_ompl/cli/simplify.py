@@ -57,7 +57,7 @@ def run(args) -> int:
         print(no_exact_solution_message("simplify", result, args.planner, args.time), file=sys.stderr)
         return 1
     checker = PathChecker.from_problem(problem)
-    warm_up()  # compiled kernels load before the timed runs
+    warm_up([name for name, _ in specs], compiled=False)  # first-call costs before the timed runs; no numba
     rows, paths = [], {}
     for name, given in specs:
         label = format_spec(name, given)

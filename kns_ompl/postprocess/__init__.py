@@ -170,22 +170,34 @@ def process_path(path, name: str, checker: PathChecker, in_place: bool = False, 
     return path
 
 
-def warm_up() -> None:
-    """Run every post-processor that needs no world once on a tiny path.
+def warm_up(only: Iterable[str] | None = None, compiled: bool = True) -> None:
+    """Run the post-processors that need no world once on a tiny path.
 
-    Loads numba and the compiled kernels (from the cache in
-    :func:`._jit.cache_dir`, compiling them the first time), so that every
-    later call, small paths included, runs them and no timed call measures
-    the loading. Without it, only paths of at least
-    :data:`._jit.JIT_MIN_WAYPOINTS` waypoints load them.
+    Parameters
+    ----------
+    only : iterable of str, optional
+        Registry names (or specs) to warm up; all by default.
+    compiled : bool, default True
+        When one of them runs compiled kernels (``kns``, ``kns-safe``,
+        ``rdp``), also load numba and those kernels (from the cache in
+        :func:`._jit.cache_dir`, compiling them the first time): every later
+        call, small paths included, then runs them, and no timed call
+        measures the loading. Without it, only paths of at least
+        :data:`._jit.JIT_MIN_WAYPOINTS` waypoints load them.
     """
     from ._jit import load
 
-    load()
+    selected = [get(str(n).partition(":")[0]).name for n in (names() if only is None else only)]
+    if compiled and _COMPILED.intersection(selected):
+        load()
     tiny = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [2.0, 1.0]])
-    for name in names():
+    for name in selected:
         if not get(name).needs_checker:
             apply(name, tiny)
+
+
+#: Built-in entries that run compiled kernels (numba) on large paths.
+_COMPILED = {"kns", "kns-safe", "rdp"}
 
 
 from .pipeline import PostProcessedPlanner, postprocess_solution, wrapped_allocator  # noqa: E402  isort: skip

@@ -323,13 +323,7 @@ def _kns_mask_numpy(
     path: Any, threshold_deg: float = DEFAULT_THRESHOLD_DEG, rule: str = "pseudocode"
 ) -> np.ndarray:
     """Pure-numpy reference implementation of :func:`kns_mask`."""
-    p = _as_path(path)
-    t = _check_threshold(threshold_deg)
-    text = _check_rule(rule)
-    if p.shape[0] < 3:
-        _check_finite(p)
-        return np.ones(p.shape[0], dtype=bool)
-    return _kns_keep_numpy(p, t, text)
+    return _mask(path, threshold_deg, rule, compiled=False)
 
 
 # --------------------------------------------------------------------------
@@ -556,14 +550,25 @@ def _kns_mask_jit(
 
     Without numba the same loops run as plain Python (slow, still correct).
     """
-    p = _as_path(path)
-    t = _check_threshold(threshold_deg)
-    text = _check_rule(rule)
-    if p.shape[0] < 3:
+    return _mask(path, threshold_deg, rule, compiled=True)
+
+
+def _checked(path: Any, threshold_deg: Any, rule: Any):
+    """``(p, t, text)``: the path as C-contiguous float64 (N, d), the threshold [deg], the rule flag."""
+    return _as_path(path), _check_threshold(threshold_deg), _check_rule(rule)
+
+
+def _mask(path: Any, threshold_deg: Any, rule: Any, compiled: bool | None = None) -> np.ndarray:
+    """:func:`kns_mask`; ``compiled``: True / False force the compiled / numpy pass, None follows the policy."""
+    p, t, text = _checked(path, threshold_deg, rule)
+    n = p.shape[0]
+    if n < 3:
         _check_finite(p)
-        return np.ones(p.shape[0], dtype=bool)
-    _jit.load()
-    return _kns_keep_compiled(p, t, text).view(np.bool_)
+        return np.ones(n, dtype=bool)
+    if compiled or (compiled is None and _jit.use_compiled(n)):
+        _jit.load()
+        return _kns_keep_compiled(p, t, text).view(np.bool_)
+    return _kns_keep_numpy(p, t, text)
 
 
 # --------------------------------------------------------------------------
@@ -606,15 +611,7 @@ def kns_mask(
     >>> kns_mask([[0, 0], [1, 0], [2, 1]], 45.0).tolist()  # an exact 45 deg corner: kept
     [True, True, True]
     """
-    p = _as_path(path)
-    t = _check_threshold(threshold_deg)
-    text = _check_rule(rule)
-    if p.shape[0] < 3:
-        _check_finite(p)
-        return np.ones(p.shape[0], dtype=bool)
-    if _jit.use_compiled(p.shape[0]):
-        return _kns_keep_compiled(p, t, text).view(np.bool_)
-    return _kns_keep_numpy(p, t, text)
+    return _mask(path, threshold_deg, rule)
 
 
 def kns_rows(
@@ -625,10 +622,8 @@ def kns_rows(
     Same parameters and errors as :func:`kns_mask`.  The compiled path writes
     the kept rows straight into the result (no boolean-mask gather).
     """
-    p = _as_path(path)
-    t = _check_threshold(threshold_deg)
-    text = _check_rule(rule)
-    n, d = p.shape
+    p, t, text = _checked(path, threshold_deg, rule)
+    n = p.shape[0]
     if n < 3:
         _check_finite(p)
         return p.copy()
