@@ -74,7 +74,8 @@ def test_kns_choice_and_its_distance_from_the_paper(full):
     assert results["settings"]["kns"]["threshold"] == 30.0
     sweep = results["kns_sweep"]
     best = sweep["best"]["pseudocode"]
-    assert (best["lo"], best["hi"]) == (0.0, 45.0)  # grid turns are 0/45/90/135 deg
+    # grid turns are exactly 0/45/90/135 deg; at 45 the 45 deg turns tie and are kept, a different path
+    assert (best["lo"], best["hi"]) == (0.0, 44.5)
     assert best["mean_abs_diff"] == pytest.approx(0.86, abs=0.01)
     assert best["matches"] == 0 and best["mean_diff"] > 0  # nothing matches; ours always longer
     assert sweep["best"]["text"]["mean_abs_diff"] > 3.0
