@@ -48,8 +48,9 @@ Implementations
     Pure numpy: processes all sub-curves of one recursion depth at once
     (vectorised distances, segment-wise max and first argmax).
 Both evaluate the same floating-point expressions in the same order, so
-their masks are identical; :func:`rdp_mask` dispatches to the compiled one
-when numba is available and ``KNS_OMPL_DISABLE_JIT`` is not set.
+their masks are identical; :func:`rdp_mask` and :func:`rdp_rows` use the
+compiled one when :func:`._jit.use_compiled` says so (large paths, or once
+numba is loaded), else the numpy one.
 
 Degenerate and extreme inputs
 -----------------------------
