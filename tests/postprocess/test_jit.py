@@ -33,7 +33,10 @@ def test_small_paths_and_import_load_no_numba_ompl_or_plotting():
 
 
 def test_policy_from_the_environment():
-    code = "from kns_ompl.postprocess import _jit; print(_jit.MODE, _jit.USE_JIT, _jit.JIT_MIN_WAYPOINTS)"
+    code = ("import importlib.util; "  # _jit.py alone, by file path: no package import
+            f"spec = importlib.util.spec_from_file_location('jit_probe', {_jit.__file__!r}); "
+            "m = importlib.util.module_from_spec(spec); spec.loader.exec_module(m); "
+            "print(m.MODE, m.USE_JIT, m.JIT_MIN_WAYPOINTS)")
     assert _run(code, KNS_OMPL_JIT="off").split()[:2] == ["off", "False"]
     assert _run(code, KNS_OMPL_JIT="auto", KNS_OMPL_DISABLE_JIT="1").split()[:2] == ["off", "False"]
     assert _run(code, KNS_OMPL_JIT="on", KNS_OMPL_JIT_MIN_WAYPOINTS="7").split() == ["on", str(_jit.HAVE_NUMBA), "7"]
