@@ -355,11 +355,11 @@ def _kns(results: dict) -> str:
         f"average), and the resulting paths are collision-free in only {tx['collision_free']} of {n}.",
         "Other plausible readings, explored only here (best threshold of each):",
         readings,
-        f"Two readings come closer on length. `pseudocode-iterated` gets {it['mean_abs_diff']:.2f} m, but only at "
-        f"exactly {it['threshold']:g} deg, where round-off decides whether angles that are 45 deg in exact "
-        f"arithmetic count; at {_interval(it_lo['lo'], it_lo['hi'])} deg it gets {it_lo['mean_abs_diff']:.2f} m. "
-        f"`pseudocode-last-kept` gets {lk['mean_abs_diff']:.2f} m at {_interval(lk['lo'], lk['hi'])} deg, "
-        "and its paths "
+        f"On length, against {best['mean_abs_diff']:.2f} m for `{sweep['closest_named']}`: "
+        f"`pseudocode-iterated` is {it['mean_abs_diff']:.2f} m off at its best ({_interval(it['lo'], it['hi'])} "
+        f"deg; {it_lo['mean_abs_diff']:.2f} m at {_interval(it_lo['lo'], it_lo['hi'])} deg), and "
+        f"`pseudocode-last-kept` {lk['mean_abs_diff']:.2f} m at {_interval(lk['lo'], lk['hi'])} deg, "
+        "with paths that "
         f"collide in {n - lk['collision_free']} of {n}. Neither has more than "
         f"{max(b['matches'] for b in sweep['best'].values())} of {n} lengths within {tol:g} m. `text-last-kept` "
         f"is the only reading whose turn count ({tl['mean_turns']:.1f}) is near Table 5's {t5_turns:g}. It is "
