@@ -14,6 +14,7 @@ from .errors import ConfigError, KnsError, PathError, PlanningError, ScenarioErr
 _LAZY = {
     "Scenario": ".scenario", "load_scenario": ".scenario", "builtin_scenarios": ".scenario",
     "World": ".collision",
+    "ExactMotionValidator": ".motion_validator",
     "FclStateValidityChecker": ".ompl_adapter", "OmplProblem": ".ompl_adapter", "make_problem": ".ompl_adapter",
     "path_to_array": ".ompl_adapter", "array_to_path": ".ompl_adapter", "seed_ompl": ".ompl_adapter",
     "GridAPF": ".planners", "ContinuousAPF": ".planners", "make_planner": ".planners", "allocator": ".planners",
@@ -24,7 +25,7 @@ _LAZY = {
 __all__ = [
     "Scenario", "load_scenario", "builtin_scenarios",
     "World",
-    "FclStateValidityChecker", "OmplProblem", "make_problem", "path_to_array", "array_to_path", "seed_ompl",
+    "FclStateValidityChecker", "ExactMotionValidator", "OmplProblem", "make_problem", "path_to_array", "array_to_path", "seed_ompl",
     "GridAPF", "ContinuousAPF", "make_planner", "allocator", "planner_names",
     "PlanResult", "plan", "solve",
     "KnsError", "ScenarioError", "ConfigError", "PathError", "PlanningError",

@@ -18,9 +18,22 @@ touching an obstacle, the (negative) clearance is minus the penetration depth
 from the exact planar formula (:mod:`kns_ompl.geometry`): FCL's EPA gives
 depths only to about 1e-4 m, and not reproducibly.
 
+Straight motions are checked exactly, not by sampling: the robot translating
+from q0 to q1 sweeps a capsule, and :meth:`World.motion_clearances` gives its
+distance to every obstacle in closed form (:mod:`kns_ompl.geometry`), after a
+numpy broad phase on boxes. A motion is valid when both ends are inside the
+bounds (a box, so the whole segment is) and that clearance is > 0: touching
+counts as a collision, as for states. :meth:`World.motion_valid` (one motion,
+OMPL's per-motion callback through
+:class:`kns_ompl.motion_validator.ExactMotionValidator`) and
+:meth:`World.motions_valid` (many, numpy) give the same verdicts bit for bit;
+:meth:`World.path_check` gives a path's validity and exact minimum clearance
+from one computation. OMPL's sampled rule stays available as
+:meth:`World.sampled_motion_valid` / :meth:`World.sampled_path_valid`.
+
 A World is not thread-safe: it moves one robot object between queries.  Its
-geometry is fixed at construction (use :meth:`World.inflated` or a new
-World for other obstacles, radius or bounds).
+geometry is fixed at construction (use :meth:`World.inflated`, cached per
+margin, or a new World for other obstacles, radius or bounds).
 """
 
 from __future__ import annotations
@@ -86,8 +99,9 @@ class World:
         ``[[xmin, ymin], [xmax, ymax]]`` the robot centre must stay in; ``None``
         for unbounded.
     resolution : float [m], optional
-        Spacing of the states checked along a motion; default
-        :func:`default_resolution`.
+        Spacing of the states of the sampled motion check and of the averaged
+        measures (mean clearance, collision risk); default
+        :func:`default_resolution`. Exact motion checks do not use it.
     """
 
     def __init__(self, discs=(), boxes=(), robot_radius: float = 0.5, bounds=None, resolution=None):
@@ -115,6 +129,9 @@ class World:
         self._aabbs = self._obstacle_aabbs()
         self._inflated: dict[float, World] = {}
         self._grid = _AabbGrid(self._aabbs, self._objects) if self._objects else None
+        # per obstacle (``_objects`` order): grown box, is-a-disc, and its row as floats, for motion_valid
+        rows = [(True, tuple(d)) for d in self.discs.tolist()] + [(False, tuple(b)) for b in self.boxes.tolist()]
+        self._rows = [(*aabb, kind, row) for aabb, (kind, row) in zip(self._aabbs.tolist(), rows)]
 
     @classmethod
     def from_scenario(cls, scenario: Scenario, margin: float = 0.0) -> "World":
@@ -282,7 +299,9 @@ class World:
         ``planar`` may pass :meth:`planar_clearances` of ``points``. The states
         whose planar clearance is within a rounding pad of the least one are
         measured with FCL; the result is bit for bit the FCL minimum.
-        ``inf`` for no points or no obstacles.
+        ``inf`` for no points or no obstacles. This is the minimum over these
+        states only; a path's minimum over its whole segments is
+        :meth:`path_clearance`.
         """
         pts = np.asarray(points, dtype=float).reshape(-1, 2)
         if not len(pts) or not self._objects:
@@ -358,14 +377,15 @@ class World:
     def motions_valid(self, q0, q1) -> np.ndarray:
         """Exact check of each straight motion ``q0[m] -> q1[m]``, (M, 2) [m] each; (M,) bool.
 
-        True when both ends are inside the bounds (a box, so the whole segment
-        is) and the robot touches no obstacle anywhere along the segment:
+        True when both ends are finite and inside the bounds (a box, so the whole
+        segment is) and the robot touches no obstacle anywhere along the segment:
         exact clearance > 0 (touching counts as a collision, as for states).
         Only obstacles whose grown box overlaps the segment's box are measured.
         """
         a = np.asarray(q0, dtype=float).reshape(-1, 2)
         b = np.asarray(q1, dtype=float).reshape(-1, 2)
         ok = self.points_in_bounds(a) & self.points_in_bounds(b)
+        ok &= np.isfinite(a).all(axis=1) & np.isfinite(b).all(axis=1)
         if not self._objects:
             return ok
         box = self._aabbs
@@ -381,8 +401,28 @@ class World:
         return ok
 
     def motion_valid(self, q0, q1) -> bool:
-        """Exact check of the straight motion q0 -> q1 (2,) [m]: :meth:`motions_valid` of one motion."""
-        return bool(self.motions_valid(q0, q1)[0])
+        """Exact check of the straight motion q0 -> q1 (2,) [m]: the same verdict as :meth:`motions_valid`.
+
+        Evaluated in plain Python floats (OMPL calls it once per motion, where
+        numpy's per-call overhead would dominate), in the same operation order
+        as the numpy kernels, so it gives the same answer bit for bit.
+        """
+        ax, ay, bx, by = float(q0[0]), float(q0[1]), float(q1[0]), float(q1[1])
+        box = self._box
+        if box is None:
+            if not math.isfinite(ax + ay + bx + by):
+                return False
+        elif not (box[0] <= ax <= box[2] and box[1] <= ay <= box[3]
+                  and box[0] <= bx <= box[2] and box[1] <= by <= box[3]):  # also False for NaN
+            return False
+        if self._grid is None:
+            return True
+        dx, dy, r = bx - ax, by - ay, self.robot_radius
+        for kind, row in self._motion_candidates(min(ax, bx), min(ay, by), max(ax, bx), max(ay, by)):
+            d = _segment_disc(ax, ay, dx, dy, *row) if kind else _segment_box(ax, ay, dx, dy, *row)
+            if d - r <= 0.0:
+                return False
+        return True
 
     def motion_clearance(self, q0, q1) -> float:
         """Exact clearance [m] along the straight motion q0 -> q1: :meth:`motion_clearances` of one motion."""
@@ -464,6 +504,16 @@ class World:
         return q0[seg] + t[:, None] * delta[seg]
 
     # --- internals -----------------------------------------------------------------
+    def _motion_candidates(self, x0: float, y0: float, x1: float, y1: float):
+        """``(is_disc, row)`` of the obstacles whose grown box overlaps the box ``x0, y0, x1, y1`` [m]."""
+        rows = self._rows
+        if len(rows) <= PAIRWISE_MAX_OBSTACLES:
+            return [(kind, row) for bx0, by0, bx1, by1, kind, row in rows
+                    if bx0 <= x1 and x0 <= bx1 and by0 <= y1 and y0 <= by1]
+        box = self._aabbs
+        near = np.flatnonzero((box[:, 0] <= x1) & (x0 <= box[:, 2]) & (box[:, 1] <= y1) & (y0 <= box[:, 3]))
+        return [rows[k][4:] for k in near.tolist()]
+
     def _pair_minima(self, a, b, rows, cols, m: int) -> np.ndarray:
         """(m,) least signed distance [m] of segment ``a[i] -> b[i]`` over the obstacles paired with it.
 
@@ -526,6 +576,40 @@ class World:
         x0, y0, x1, y1 = box
         shape = fcl.Box(x1 - x0, y1 - y0, PRISM_HEIGHT)
         return fcl.CollisionObject(shape, fcl.Transform(np.array([(x0 + x1) / 2, (y0 + y1) / 2, 0.0])))
+
+
+def _segment_disc(ax: float, ay: float, dx: float, dy: float, cx: float, cy: float, rad: float) -> float:
+    """:func:`kns_ompl.geometry.segment_disc_distance` of one segment and disc, in Python floats (same bits)."""
+    ux, uy = cx - ax, cy - ay
+    den = dx * dx + dy * dy
+    t = min(max((ux * dx + uy * dy) / den if den != 0 else 0.0, 0.0), 1.0)
+    ex, ey = ux - t * dx, uy - t * dy
+    return math.sqrt(ex * ex + ey * ey) - rad
+
+
+def _segment_box(ax: float, ay: float, dx: float, dy: float, x0: float, y0: float, x1: float, y1: float) -> float:
+    """:func:`kns_ompl.geometry.segment_box_distance` of one segment and box, in Python floats (same bits)."""
+    hx, hy = (x1 - x0) / 2, (y1 - y0) / 2
+    ux, uy = ax - (x0 + x1) / 2, ay - (y0 + y1) / 2
+    length2 = dx * dx + dy * dy
+    ts = [0.0, 1.0]
+    for sx, sy in ((-1, -1), (-1, 1), (1, -1), (1, 1)):
+        ts.append(_ratio((sx * hx - ux) * dx + (sy * hy - uy) * dy, length2))
+    ts.append(_ratio(-ux, dx))
+    ts.append(_ratio(-uy, dy))
+    for sx, sy in ((1, 1), (1, -1), (-1, 1), (-1, -1)):
+        ts.append(_ratio(hx - hy - sx * ux + sy * uy, sx * dx - sy * dy))
+    best = math.inf
+    for t in ts:
+        t = min(max(t, 0.0), 1.0)
+        qx, qy = abs(ux + t * dx) - hx, abs(uy + t * dy) - hy
+        px, py = max(qx, 0.0), max(qy, 0.0)
+        best = min(best, math.sqrt(px * px + py * py) + min(max(qx, qy), 0.0))
+    return best
+
+
+def _ratio(num: float, den: float) -> float:
+    return num / den if den != 0 else 0.0
 
 
 class _AabbGrid:
