@@ -85,6 +85,22 @@ class ExactMotionValidator(ob.MotionValidator):
         self._invalid += 1
         return False
 
+    def motions_valid(self, waypoints) -> np.ndarray | None:
+        """:meth:`checkMotion` of every motion ``w[i] -> w[i + 1]`` of ``waypoints`` (N, 2) [m] at once; (N-1,) bool.
+
+        One ``world.motions_valid`` call, counted like the single checks. None
+        when the validator reads other coordinates than an R^2 state's (the
+        caller then checks motion by motion).
+        """
+        if self.coordinates is not planar_coordinates:
+            return None
+        p = np.asarray(waypoints, dtype=float)
+        ok = np.asarray(self.world.motions_valid(p[:-1], p[1:]), dtype=bool)
+        valid = int(np.count_nonzero(ok))
+        self._valid += valid
+        self._invalid += len(ok) - valid
+        return ok
+
     # OMPL's counters, kept in Python (the C++ ones only its own validators update)
     def getValidMotionCount(self) -> int:  # noqa: N802
         return self._valid

@@ -101,14 +101,27 @@ def seed_argument(text: str) -> int:
     return value
 
 
+class _PlannerNames:
+    """The planner names as argparse ``choices``, looked up (importing OMPL) only when an argument is checked."""
+
+    def _names(self) -> list[str]:
+        from ..planners import planner_names
+
+        return planner_names()
+
+    def __contains__(self, name) -> bool:
+        return name in self._names()
+
+    def __iter__(self):
+        return iter(self._names())
+
+
 def add_planning_arguments(p, plot_help: str = "draw obstacles, start, goal and the path") -> None:
     """The options shared by commands that plan once: scenario, planner, params, time, seed, plot."""
-    from ..planners import planner_names
-
     p.add_argument("scenario", help="built-in scenario name, path to a .toml file or an OMPL.app .cfg")
-    p.add_argument("--planner", default=None, type=str.lower, choices=planner_names(), metavar="NAME",
+    p.add_argument("--planner", default=None, type=str.lower, choices=_PlannerNames(), metavar="NAME",
                    help="planner (default grid-apf in R2; for SE2/SE3 the .cfg's first planner, else rrtconnect): "
-                        f"{', '.join(planner_names())}")
+                        "%(choices)s")
     p.add_argument("--param", action="append", metavar="NAME=VALUE",
                    help="planner parameter, repeatable (e.g. --param range=2.0)")
     p.add_argument("--time", type=float, default=5.0, metavar="SECONDS",

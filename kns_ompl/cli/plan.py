@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import sys
 
-from ..planning import plan
 from ._common import (add_planning_arguments, check_output_file, check_time_limit, no_exact_solution_message,
                       parse_assignments, print_json)
 
@@ -18,6 +17,8 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
+    from ..planning import plan
+
     check_time_limit(args.time)
     plot_file = check_output_file(args.plot)
     params = parse_assignments(args.param)

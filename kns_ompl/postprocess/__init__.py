@@ -146,15 +146,19 @@ def apply(name: str, path, checker: PathChecker | None = None, **params) -> np.n
     their kernels on the array and gather the kept rows, with no OMPL state
     allocated. Any other space: :func:`process_path`. ``name`` may carry
     parameters (``"rdp:epsilon=0.5"``); keyword ``params`` override them.
-    ``path`` is validated first (:class:`PathError` for a wrong shape or a
-    NaN/infinite coordinate) and never modified.
+    ``path`` is validated once, first (:class:`PathError` for a ragged,
+    non-numeric, complex or wrongly shaped array, or a NaN/infinite
+    coordinate) and never modified.
     """
     from ..ompl_adapter import as_waypoints
 
     pp, values = _resolve(name, params)
-    arr = as_waypoints(path)
+    rows = getattr(pp.fn, "array_rows", None)  # a kernel writing the kept rows of an (N, d) array directly
+    arr = as_waypoints(path, finite=rows is None)  # with one, its own pass over the data finds NaN/inf
     if pp.needs_checker and checker is None:
         raise ConfigError(f"post-processor {pp.name} needs a PathChecker (collision world / OMPL problem)")
+    if rows is not None:
+        return rows(arr, **values)
     if pp.interface == "array":
         out = pp.fn(np.array(arr, dtype=float, copy=True), checker, **values)
         return np.array(as_waypoints(out, arr.shape[1] or None), dtype=float)
@@ -212,16 +216,34 @@ def process_path(path, name: str, checker: PathChecker, in_place: bool = False, 
     return path
 
 
-def warm_up() -> None:
-    """Run every post-processor that needs no world once on a tiny path.
+def warm_up(only: Iterable[str] | None = None, compiled: bool = True) -> None:
+    """Run the post-processors that need no world once on a tiny path.
 
-    Loads (or compiles) the numba kernels, so that timing a first real call
-    does not measure the compilation.
+    Parameters
+    ----------
+    only : iterable of str, optional
+        Registry names (or specs) to warm up; all by default.
+    compiled : bool, default True
+        When one of them runs compiled kernels (``kns``, ``kns-safe``,
+        ``rdp``), also load numba and those kernels (from the cache in
+        :func:`._jit.cache_dir`, compiling them the first time): every later
+        call, small paths included, then runs them, and no timed call
+        measures the loading. Without it, only paths of at least
+        :data:`._jit.JIT_MIN_WAYPOINTS` waypoints load them.
     """
+    from ._jit import load
+
+    selected = [get(str(n).partition(":")[0]).name for n in (names() if only is None else only)]
+    if compiled and _COMPILED.intersection(selected):
+        load()
     tiny = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [2.0, 1.0]])
-    for name in names():
+    for name in selected:
         if not get(name).needs_checker:
             apply(name, tiny)
+
+
+#: Built-in entries that run compiled kernels (numba) on large paths.
+_COMPILED = {"kns", "kns-safe", "rdp"}
 
 
 from .pipeline import PostProcessedPlanner, postprocess_solution, wrapped_allocator  # noqa: E402  isort: skip

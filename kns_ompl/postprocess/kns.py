@@ -26,7 +26,7 @@ from ..errors import ConfigError
 from ..ompl_adapter import COORDS
 from ._checker import PathChecker
 from ._path import ArrayPath, StatePath, accepts_arrays, kernel_coords
-from ._kns_kernel import DEFAULT_THRESHOLD_DEG, RULES, THRESHOLD_RANGE_DEG, kns_mask
+from ._kns_kernel import DEFAULT_THRESHOLD_DEG, RULES, THRESHOLD_RANGE_DEG, kns_mask, kns_rows
 from ._registry import Param, register
 
 __all__ = ["kns", "kns_safe", "DEFAULT_THRESHOLD_DEG", "RULES"]
@@ -69,6 +69,15 @@ def kns(path: StatePath, checker: PathChecker | None = None, threshold: float = 
     if len(path) <= 2:
         return np.arange(len(path))
     return np.flatnonzero(kns_mask(kernel_coords(path, coords), threshold, rule))
+
+
+def _kns_array_rows(waypoints, threshold: float = DEFAULT_THRESHOLD_DEG, rule: str = "pseudocode",
+                    coords: str = "position") -> np.ndarray:
+    """``apply("kns", array)``: the kept rows of an (N, d) array of R^d, straight from the kernel."""
+    return kns_rows(waypoints, threshold, rule)
+
+
+kns.array_rows = _kns_array_rows
 
 
 @register("kns-safe", needs_checker=True, interface="path",

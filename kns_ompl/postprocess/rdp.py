@@ -14,7 +14,7 @@ import numpy as np
 from ..ompl_adapter import COORDS
 from ._checker import PathChecker
 from ._path import StatePath, accepts_arrays, kernel_coords
-from ._rdp_kernel import VARIANTS, rdp_mask
+from ._rdp_kernel import VARIANTS, rdp_mask, rdp_rows
 from ._registry import Param, register
 
 __all__ = ["rdp", "DEFAULT_EPSILON"]
@@ -56,3 +56,12 @@ def rdp(path: StatePath, checker: PathChecker | None = None, epsilon: float = DE
     if len(path) <= 2:
         return np.arange(len(path))
     return np.flatnonzero(rdp_mask(kernel_coords(path, coords), epsilon, variant))
+
+
+def _rdp_array_rows(waypoints, epsilon: float = DEFAULT_EPSILON, variant: str = "line",
+                    coords: str = "position") -> np.ndarray:
+    """``apply("rdp", array)``: the kept rows of an (N, d) array of R^d, straight from the kernel."""
+    return rdp_rows(waypoints, epsilon, variant)
+
+
+rdp.array_rows = _rdp_array_rows
