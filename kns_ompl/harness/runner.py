@@ -309,9 +309,12 @@ _MESSAGES = contextlib.ExitStack()
 
 
 def prepare_process(console: str | Path | None = None, quiet: bool = True) -> None:
-    """Make this process ready to run tasks: OMPL's messages to ``console`` (appended), numba kernels loaded.
+    """Make this process ready to run tasks: OMPL's messages to ``console`` (appended), post-processors warmed.
 
     Called once in each worker process; ``quiet`` also sets OMPL's log level to warnings.
+    The warm-up runs the numpy code paths only: planners' paths are far below the size at
+    which numba pays (``postprocess._jit.JIT_MIN_WAYPOINTS``), so a benchmark never loads it
+    unless a path that large appears.
     """
     from .. import postprocess
     from ..ompl_adapter import quiet_ompl
@@ -320,7 +323,7 @@ def prepare_process(console: str | Path | None = None, quiet: bool = True) -> No
     if quiet:
         quiet_ompl()
     _MESSAGES.enter_context(messages_to(console))
-    postprocess.warm_up()
+    postprocess.warm_up(compiled=False)
 
 
 def release_process() -> None:
@@ -416,7 +419,7 @@ class LocalExecutor:
         from .. import postprocess
 
         if "fork" in multiprocessing.get_all_start_methods():
-            postprocess.warm_up()  # once here; the forked workers inherit the loaded kernels
+            postprocess.warm_up(compiled=False)  # once here; the forked workers inherit the warmed modules
             ctx = multiprocessing.get_context("fork")
         else:  # pragma: no cover - platforms without fork
             ctx = multiprocessing.get_context("spawn")
