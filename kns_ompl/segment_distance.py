@@ -3,9 +3,10 @@
 A disc robot of radius ``r`` translating along a segment sweeps a capsule; the
 motion is collision-free exactly when the segment's distance to every obstacle
 exceeds ``r``. These functions compute that distance in closed form, for many
-segments at once. They use none of the project's collision code, so they also
-serve as the independent check of post-processed paths (``benchmarks/quality.py``
-and the tests).
+segments at once. They use none of the project's collision code and no product
+code uses them: they are the independent check of post-processed paths
+(``benchmarks/quality.py`` and the tests); the product's own exact check is
+``World.motions_valid`` (:mod:`kns_ompl.geometry`).
 
 >>> import numpy as np
 >>> a, b = np.array([[0.0, 0.0]]), np.array([[4.0, 0.0]])

@@ -23,7 +23,7 @@ asks only for these batched operations:
 time, so ``kns-taut`` works on any state space. :class:`DiscWorldOps` is the
 fast path for our worlds (a disc robot translating in the plane among discs and
 boxes): rows of an (N, 2) array, Euclidean distance, linear interpolation and
-the exact swept-disc check of :mod:`kns_ompl.segment_distance`, vectorised. For
+the world's exact swept-disc check (``World.motions_valid``), vectorised. For
 R^2 both give the same answers when the ``SpaceInformation``'s motion
 validator is exact (``tests/postprocess/test_taut.py`` checks it).
 """
@@ -33,7 +33,6 @@ from __future__ import annotations
 import numpy as np
 
 from ..ompl_adapter import space_layout, states_to_array
-from ..segment_distance import segments_clear
 
 __all__ = ["DiscWorldOps", "SpaceOps", "position_coordinates"]
 
@@ -43,26 +42,20 @@ class DiscWorldOps:
 
     Parameters
     ----------
-    discs : (K, 3) array_like [m]
-    boxes : (B, 4) array_like [m]
-    radius : float [m]
-        Robot radius plus the clearance to keep (``margin``).
-    bounds : (2, 2) array_like [m], optional
-        Box the robot centre must stay in.
+    world : kns_ompl.collision.World
+        Its exact batch motion check (:meth:`World.motions_valid`, the one the
+        problem's ``ExactMotionValidator`` uses) decides validity.
     """
 
     exact = True  #: a piece of a valid motion is valid (the swept-disc check is exact)
 
-    def __init__(self, discs=(), boxes=(), radius: float = 0.0, bounds=None):
-        self.discs = np.asarray(discs, dtype=float).reshape(-1, 3)
-        self.boxes = np.asarray(boxes, dtype=float).reshape(-1, 4)
-        self.radius = float(radius)
-        self.bounds = None if bounds is None else np.asarray(bounds, dtype=float).reshape(2, 2)
+    def __init__(self, world):
+        self.world = world
 
     @classmethod
     def from_world(cls, world, margin: float = 0.0) -> "DiscWorldOps":
-        """The ops of a :class:`~kns_ompl.collision.World`, obstacles grown by ``margin`` [m]."""
-        return cls(world.discs, world.boxes, world.robot_radius + margin, world.bounds)
+        """The ops of a :class:`~kns_ompl.collision.World`, obstacles grown by ``margin`` [m] (cached per margin)."""
+        return cls(world.inflated(margin))
 
     def batch(self, path) -> np.ndarray:
         return np.asarray(path, dtype=float)
@@ -84,7 +77,7 @@ class DiscWorldOps:
         return a + (b - a) * np.asarray(t, dtype=float)[:, None]
 
     def motion_valid(self, a, b) -> np.ndarray:
-        return segments_clear(a, b, self.discs, self.boxes, self.radius, self.bounds)
+        return self.world.motions_valid(a, b)
 
     def coords(self, p) -> np.ndarray:
         return p

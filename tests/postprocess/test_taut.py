@@ -82,7 +82,7 @@ def test_same_answers_through_the_space_information(route):
     sc = load_scenario("SE02")
     si = make_problem(sc).si
     result, _ = plan(sc, "grid-apf")
-    fast = taut(result.path, DiscWorldOps(sc.discs, sc.boxes, sc.robot_radius, sc.bounds), route=route,
+    fast = taut(result.path, DiscWorldOps(World.from_scenario(sc)), route=route,
                 time_budget=600)
     states = []
     for q in result.path:
