@@ -73,7 +73,9 @@ DESIGN = """\
   `kernel`-registered loops are plain Python until `_jit.load()`. With the default `KNS_OMPL_JIT=auto` a path
   of at least `JIT_MIN_WAYPOINTS` (100,000) waypoints loads numba and the compiled kernels; smaller paths run
   the numpy implementations and never wait for a JIT. Once loaded (by such a call, by
-  `postprocess.warm_up()`, which the benchmark harness calls, or `KNS_OMPL_JIT=on`), every call uses them.
+  `postprocess.warm_up()` or `KNS_OMPL_JIT=on`), every call uses them. The benchmark harness warms the
+  post-processors with `warm_up(compiled=False)`: planners' paths are far smaller, so `kns-ompl bench` never
+  loads numba unless such a path appears.
   `KNS_OMPL_JIT=off` (or `KNS_OMPL_DISABLE_JIT=1`) never loads them.
 - **Kernel cache** in the user cache directory: `$KNS_OMPL_CACHE_DIR`, else `$XDG_CACHE_HOME/kns-ompl` or
   `~/.cache/kns-ompl` (macOS `~/Library/Caches/kns-ompl`, Windows `%LOCALAPPDATA%\\kns-ompl\\Cache`); never the
