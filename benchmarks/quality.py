@@ -25,8 +25,7 @@ puts ``tests/`` on ``sys.path`` to import it):
 
 Rigid bodies (full run, or ``--rigid``): the generated SE(2) maze and SE(3) window problems of
 ``benchmarks/rigid/make_problems.py`` (written to a temporary folder), RRTConnect seeds 1-3 (5 s),
-then ``RIGID_SPECS`` through ``process_path`` on the same ``PathGeometric`` (not ``ompl-rope``: on
-the maze one path took it 109 s and the next over 8 minutes). Validity is a dense
+then ``RIGID_SPECS`` through ``process_path`` on the same ``PathGeometric``. Validity is a dense
 re-check: FCL collision of every state of :meth:`RigidWorld.sample_path` at a tenth of the world's
 resolution (and the bounds), independent of the motion validator the post-processors use.
 """
@@ -66,7 +65,7 @@ EXTRA_SPECS = ["kns-safe:passes=0", "kns-taut:margin=0.25", "kns-taut:route=keep
 RANDOMISED = {"ompl-reduce", "ompl-shortcut", "ompl-max"}
 REFERENCE = "ompl-max"                     # the time ratio column divides by this spec's time on the same path
 SLOW = 0.2                                 # [s] a call this slow is not repeated
-RIGID_SPECS = ["ompl-max", "kns-taut", "kns-taut:route=keep"]   # ompl-rope: 109 s to over 8 min per maze path
+RIGID_SPECS = ["ompl-max", "ompl-rope", "kns-taut", "kns-taut:route=keep"]
 RIGID_TIME = 5.0                           # [s] RRTConnect time limit on the rigid problems
 RIGID_DENSE = 0.1                          # dense re-check: states this fraction of the world's resolution apart
 DOC = REPO / "docs" / "path-quality.md"
@@ -173,8 +172,6 @@ def rigid_runs(seeds, specs, out_dir: Path) -> list[dict]:
     sys.path.insert(0, str(REPO / "benchmarks" / "rigid"))
     import make_problems  # noqa: PLC0415 (the benchmark's own generator)
 
-    from kns_ompl._rigid_adapter import rigid_path_to_array  # noqa: PLC0415
-
     rows = []
     for cfg in (make_problems.maze_planar(out_dir), make_problems.window_3d(out_dir)):
         sc = load_scenario(str(cfg))
@@ -194,9 +191,9 @@ def rigid_runs(seeds, specs, out_dir: Path) -> list[dict]:
                     t0 = time.perf_counter()
                     out = process_path(raw, spec, checker)
                     took = time.perf_counter() - t0
-                states = rigid_path_to_array(sc.space, out)
+                states = problem.path_array(out)
                 dense = world.sample_path(states, RIGID_DENSE * world.resolution)
-                ends = rigid_path_to_array(sc.space, raw)[[0, -1]]
+                ends = problem.path_array(raw)[[0, -1]]
                 rows.append({"problem": sc.name, "space": sc.space, "seed": seed, "spec": spec,
                              "length": out.length(), "states": out.getStateCount(), "time": took,
                              "valid": bool(world.states_valid(dense).all()), "dense_states": len(dense),

@@ -73,7 +73,7 @@ ROUTES = ("free", "keep")
 DEFAULT_TOLERANCE = 1e-5        # [-] least gain of a cut, and of a round, as a fraction of the input's length
 DEFAULT_MAX_ITERATIONS = 100    # tightening rounds at most
 DEFAULT_MAX_CHECKS = 50_000     # motion checks at most, every stage together (planar fast path: ~5 us each)
-SPACE_MAX_CHECKS = 600          # the same through a SpaceInformation (si.checkMotion: ms to seconds each on meshes)
+SPACE_MAX_CHECKS = 1200         # the same through a SpaceInformation (si.checkMotion: 0.1-200 ms each on meshes)
 DEFAULT_TIME_BUDGET = 60.0      # [s] wall-clock safety net (a planar path needs ms, a mesh path seconds)
 KNS_THRESHOLD = 30.0            # [deg] KNS turning-angle threshold of step 1 (the kns default)
 #: [-] cut depths probed, as fractions of the deepest cut

@@ -24,6 +24,7 @@ import numpy as np
 
 from ..problem.meshes import TriangleMesh
 from ..problem.shapes import Shape
+from ._geometry import shape_geometry
 
 __all__ = ["CoalScene", "bvh", "geometry", "transform", "convex_hull"]
 
@@ -58,18 +59,7 @@ def convex_hull(mesh: TriangleMesh) -> tuple[coal.ConvexBase, np.ndarray]:
 
 def geometry(shape: Shape):
     """The coal geometry of ``shape`` in its own frame (discs: tall cylinders; polygons and meshes: triangles)."""
-    kind = shape.kind
-    if kind == "sphere":
-        return coal.Sphere(shape.radius)
-    if kind == "disc":
-        return coal.Cylinder(shape.radius, shape.height)
-    if kind == "box":
-        return coal.Box(*map(float, shape.size))
-    if kind == "cylinder":
-        return coal.Cylinder(shape.radius, shape.length)
-    if kind == "capsule":
-        return coal.Capsule(shape.radius, shape.length)
-    return bvh(shape.triangles())  # polygon prism, mesh
+    return shape_geometry(coal, shape, bvh)
 
 
 def transform(shape: Shape) -> coal.Transform3s:

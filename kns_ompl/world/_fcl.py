@@ -17,6 +17,7 @@ import numpy as np
 
 from ..problem.meshes import TriangleMesh
 from ..problem.shapes import Shape
+from ._geometry import shape_geometry
 
 __all__ = ["bvh", "geometry", "transform", "collision_object", "FclScene"]
 
@@ -38,18 +39,7 @@ def bvh(mesh: TriangleMesh) -> fcl.BVHModel:
 
 def geometry(shape: Shape) -> fcl.CollisionGeometry:
     """The FCL geometry of ``shape`` in its own frame (discs: tall cylinders; polygons and meshes: triangles)."""
-    kind = shape.kind
-    if kind == "sphere":
-        return fcl.Sphere(shape.radius)
-    if kind == "disc":
-        return fcl.Cylinder(shape.radius, shape.height)
-    if kind == "box":
-        return fcl.Box(*map(float, shape.size))
-    if kind == "cylinder":
-        return fcl.Cylinder(shape.radius, shape.length)
-    if kind == "capsule":
-        return fcl.Capsule(shape.radius, shape.length)
-    return bvh(shape.triangles())  # polygon prism, mesh
+    return shape_geometry(fcl, shape, bvh)
 
 
 def transform(shape: Shape) -> fcl.Transform:
