@@ -14,6 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ._compare_stats import fmt_number
+
 __all__ = ["plot_pareto", "plot_win_matrix", "write_html", "win_matrix", "PARETO_FILE", "WINS_FILE", "HTML_FILE"]
 
 PARETO_FILE = "compare-pareto-{planner}.png"
@@ -161,12 +163,7 @@ def plot_win_matrix(result: dict, out_dir, metric: str | None = None) -> Path:
 
 
 # -- the page --------------------------------------------------------------------------------------
-def _num(value, digits: int = 3) -> str:
-    if value is None:
-        return "-"
-    if isinstance(value, float) and math.isinf(value):
-        return "inf" if value > 0 else "-inf"
-    return f"{value:.{digits}g}"
+_num = fmt_number
 
 
 def _cell(r: dict) -> str:

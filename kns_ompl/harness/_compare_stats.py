@@ -265,3 +265,12 @@ def pooled_record(medians, ratios, better: str) -> dict:
 
 
 # -- reading a database ------------------------------------------------------------------------------
+
+
+def fmt_number(value, digits: int = 3) -> str:
+    """``value`` to ``digits`` significant digits for tables; ``-`` for None, ``inf``/``-inf`` for infinities."""
+    if value is None:
+        return "-"
+    if isinstance(value, float) and math.isinf(value):
+        return "inf" if value > 0 else "-inf"
+    return f"{value:.{digits}g}"

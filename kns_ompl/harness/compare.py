@@ -35,8 +35,6 @@ on numpy arrays; :mod:`._compare_plots` draws the pictures.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from ..errors import ConfigError
@@ -46,6 +44,7 @@ from ._compare_stats import (
     BOOTSTRAP_SEED,
     CONFIDENCE,
     bootstrap_median_ci,
+    fmt_number,
     holm,
     median,
     paired_record,
@@ -246,12 +245,7 @@ def compare(db_path, metrics=None, baseline: str | None = None, config=None) -> 
 
 
 # -- text ------------------------------------------------------------------------------------------
-def _fmt(value, digits: int = 3) -> str:
-    if value is None:
-        return "-"
-    if isinstance(value, float) and math.isinf(value):
-        return "inf" if value > 0 else "-inf"
-    return f"{value:.{digits}g}"
+_fmt = fmt_number
 
 
 def format_comparison(result: dict) -> str:
