@@ -21,7 +21,6 @@ from __future__ import annotations
 import argparse
 import datetime
 import json
-import math
 import os
 import subprocess
 import sys
@@ -35,6 +34,7 @@ from kns_ompl._validate import load_toml_or_yaml  # noqa: E402
 from kns_ompl.errors import ConfigError  # noqa: E402
 from kns_ompl.harness import config_from_dict, run_benchmark  # noqa: E402
 from kns_ompl.harness._compare_plots import plot_pareto, plot_win_matrix, write_html  # noqa: E402
+from kns_ompl.harness._compare_stats import fmt_number  # noqa: E402
 from kns_ompl.harness.compare import compare_groups, load_groups, worlds_of  # noqa: E402
 
 CONFIG = REPO / "benchmarks" / "compare.toml"
@@ -69,12 +69,7 @@ def full_runs(table: dict) -> int:
 
 
 def _num(value, digits: int = 3, scale: float = 1.0) -> str:
-    if value is None:
-        return "-"
-    value *= scale
-    if math.isinf(value):
-        return "inf" if value > 0 else "-inf"
-    return f"{value:.{digits}g}"
+    return fmt_number(None if value is None else value * scale, digits)
 
 
 def _interval(level: dict, scale: float = 1.0, digits: int = 3) -> str:

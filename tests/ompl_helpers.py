@@ -36,18 +36,24 @@ def wall_demo() -> og.SimpleSetup:
     return ss
 
 
-def benchmark_rows(bench: ot.Benchmark, folder, max_time: float, runs: int) -> list[tuple]:
-    """Run ``bench``, save its log in ``folder``, load it with ``readBenchmarkLog``.
-
-    Returns ``(planner name, solved, solution length)`` per run, in run order
-    (length ``None`` when no run solved: OMPL then writes no length column).
-    """
+def benchmark_database(bench: ot.Benchmark, folder, max_time: float, runs: int):
+    """Run ``bench`` (no progress, no simplification), save its log in ``folder`` and load it with
+    ``readBenchmarkLog``; returns the database's path (``folder / "bench.db"``)."""
     request = ot.Request()
     request.maxTime, request.runCount, request.displayProgress, request.simplify = max_time, runs, False, False
     bench.benchmark(request)
     bench.saveResultsToFile(str(folder / "bench.log"))
     ot.readBenchmarkLog(str(folder / "bench.db"), [str(folder / "bench.log")], False)
-    with sqlite3.connect(folder / "bench.db") as db:
+    return folder / "bench.db"
+
+
+def benchmark_rows(bench: ot.Benchmark, folder, max_time: float, runs: int) -> list[tuple]:
+    """Run ``bench`` (:func:`benchmark_database`).
+
+    Returns ``(planner name, solved, solution length)`` per run, in run order
+    (length ``None`` when no run solved: OMPL then writes no length column).
+    """
+    with sqlite3.connect(benchmark_database(bench, folder, max_time, runs)) as db:
         columns = {row[1] for row in db.execute("PRAGMA table_info(runs)")}
         length = "runs.solution_length" if "solution_length" in columns else "NULL"
         return db.execute(f"SELECT plannerConfigs.name, runs.solved, {length} FROM runs "

@@ -15,8 +15,8 @@ from .._validate import parse_value
 from ..errors import ConfigError
 from ..limits import MAX_SEED, MAX_TIME_LIMIT
 
-__all__ = ["parse_value", "parse_assignments", "print_json", "check_output_file", "check_output_dir", "jsonable",
-           "add_planning_arguments", "check_time_limit", "seed_argument", "no_exact_solution_message",
+__all__ = ["parse_value", "parse_assignments", "print_json", "print_result", "check_output_file", "check_output_dir",
+           "jsonable", "add_planning_arguments", "check_time_limit", "seed_argument", "no_exact_solution_message",
            "process_started"]
 
 _IMPORTED = time.perf_counter()  # the fallback start of the process's clock
@@ -57,6 +57,18 @@ def parse_assignments(items: list[str] | None, what: str = "--param") -> dict:
 def print_json(obj) -> None:
     json.dump(jsonable(obj), sys.stdout, indent=None, separators=(",", ":"), allow_nan=False)
     sys.stdout.write("\n")
+
+
+def print_result(obj, as_text, pngs, page, as_json: bool) -> None:
+    """``obj`` as JSON (``--json``), else ``as_text(obj)`` and one ``plot``/``html`` line per file written."""
+    if as_json:
+        print_json(obj)
+        return
+    print(as_text(obj))
+    for png in pngs:
+        print(f"plot {png}")
+    if page is not None:
+        print(f"html {page}")
 
 
 def check_output_file(path: str | None, suffixes=(".png", ".svg", ".pdf")) -> Path | None:

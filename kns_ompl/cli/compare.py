@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ._common import check_output_dir, print_json
+from ._common import check_output_dir, print_result
 
 
 def register(sub) -> None:
@@ -40,12 +40,5 @@ def run(args) -> int:
     out = check_output_dir(args.out) if args.out is not None else Path(args.db).resolve().parent
     pngs = plot_pareto(result, out) + [plot_win_matrix(result, out)]
     page = write_html(result, out, pngs, str(args.db)) if args.html else None
-    if args.json:
-        print_json(result)
-        return 0
-    print(format_comparison(result))
-    for png in pngs:
-        print(f"plot {png}")
-    if page is not None:
-        print(f"html {page}")
+    print_result(result, format_comparison, pngs, page, args.json)
     return 0

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ._common import check_output_dir, print_json
+from ._common import check_output_dir, print_result
 
 
 def register(sub) -> None:
@@ -28,12 +28,5 @@ def run(args) -> int:
     out = check_output_dir(args.out) if args.out is not None else Path(args.db).resolve().parent
     pngs = plot_report(args.db, out)
     page = write_html(args.db, out, rows, pngs) if args.html else None
-    if args.json:
-        print_json(rows)
-        return 0
-    print(format_table(rows))
-    for png in pngs:
-        print(f"plot {png}")
-    if page is not None:
-        print(f"html {page}")
+    print_result(rows, format_table, pngs, page, args.json)
     return 0

@@ -15,7 +15,7 @@ import pytest
 from ompl import geometric as og
 from ompl import tools as ot
 from ompl import util as ou
-from ompl_helpers import point, wall_demo
+from ompl_helpers import benchmark_database, point, wall_demo
 from rigid_problems import write_problems
 
 from kns_ompl.ompl_bridge import make_problem, path_to_array, seed_ompl
@@ -53,12 +53,7 @@ def _benchmark(ss, folder: Path, guard: bool, runs: int, max_time: float):
     bench.setPostRunEvent(lambda planner, run: events.append(
         (planner.raw_solution is not None and bool(planner.raw_solution.check()),
          planner.last_run.get("guard_undone"))))
-    request = ot.Request()
-    request.maxTime, request.runCount, request.displayProgress, request.simplify = max_time, runs, False, False
-    bench.benchmark(request)
-    bench.saveResultsToFile(str(folder / "bench.log"))
-    ot.readBenchmarkLog(str(folder / "bench.db"), [str(folder / "bench.log")], False)
-    with sqlite3.connect(folder / "bench.db") as db:
+    with sqlite3.connect(benchmark_database(bench, folder, max_time, runs)) as db:
         rows = db.execute("SELECT plannerConfigs.name, runs.status, runs.correct_solution FROM runs JOIN "
                           "plannerConfigs ON runs.plannerid = plannerConfigs.id ORDER BY runs.id").fetchall()
     return rows, events
